@@ -1,0 +1,38 @@
+#include "status_map.hpp"
+
+namespace pem::api {
+
+int http_status(ErrorCode code) {
+  switch (code) {
+    case ErrorCode::InvalidArgument: return 400;
+    case ErrorCode::NotFound: return 404;
+    case ErrorCode::Unsupported: return 422;
+    case ErrorCode::LimitExceeded: return 413;
+    case ErrorCode::Timeout: return 504;
+    case ErrorCode::OutOfMemory: return 503;
+    case ErrorCode::Io:
+    case ErrorCode::Gpu:
+    case ErrorCode::DeviceLost:
+    case ErrorCode::Internal: return 500;
+  }
+  return 500;
+}
+
+// Exit codes follow sysexits.h where one fits.
+int exit_code(ErrorCode code) {
+  switch (code) {
+    case ErrorCode::InvalidArgument: return 64;  // EX_USAGE
+    case ErrorCode::NotFound: return 66;         // EX_NOINPUT
+    case ErrorCode::Unsupported: return 65;      // EX_DATAERR
+    case ErrorCode::LimitExceeded: return 65;
+    case ErrorCode::Io: return 74;               // EX_IOERR
+    case ErrorCode::OutOfMemory: return 71;      // EX_OSERR
+    case ErrorCode::Gpu:
+    case ErrorCode::DeviceLost:
+    case ErrorCode::Timeout: return 69;          // EX_UNAVAILABLE
+    case ErrorCode::Internal: return 70;         // EX_SOFTWARE
+  }
+  return 70;
+}
+
+}  // namespace pem::api

@@ -1,0 +1,11 @@
+file(GLOB PEM_SHADER_INCLUDES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.glsl)
+file(GLOB shader_sources CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+     *.comp *.vert *.frag)
+set(headers)
+foreach(src ${shader_sources})
+  pem_add_shader(headers ${src})
+endforeach()
+add_custom_target(pem_shader_spirv DEPENDS ${headers})
+add_library(pem_shaders INTERFACE)
+target_include_directories(pem_shaders INTERFACE ${CMAKE_CURRENT_BINARY_DIR}/include)
+add_dependencies(pem_shaders pem_shader_spirv)
