@@ -1,0 +1,50 @@
+#pragma once
+// Reading probes and writing frames through OpenImageIO. Files and memory buffers
+// both work, so the service can send images without temporary files.
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/expected.hpp"
+#include "image/image.hpp"
+
+namespace pem {
+
+struct ProbeFileInfo {
+  uint32_t width = 0;
+  uint32_t height = 0;
+  uint32_t file_channels = 0;         // channels stored in the file
+  double peak_luminance = 0.0;        // max Rec. 709 Y over texels
+  double mean_luminance = 0.0;        // solid-angle-weighted mean Y (spec/conventions.md)
+  std::vector<std::string> notes;     // what was done to the input: grey expanded, alpha dropped, ...
+};
+
+struct LoadedProbe {
+  Image image;  // 3 channels, linear float
+  ProbeFileInfo info;
+};
+
+// Reads a .hdr (Radiance RGBE) or .exr probe into linear float RGB. Pixel values are
+// used as the file holds them (RGBE decodes as m * 2^(e - 136)); no colour transform.
+Expected<LoadedProbe> read_probe(const std::filesystem::path& path);
+Expected<LoadedProbe> read_probe_memory(std::span<const uint8_t> bytes, const std::string& format_hint);
+
+enum class ImageFormat { Png, Exr };
+
+struct EncodeOptions {
+  ImageFormat format = ImageFormat::Exr;
+  bool exr_half = false;    // EXR: half instead of float32
+  int png_bit_depth = 8;    // PNG: 8 or 16
+};
+
+// Encodes an image whose values are already what the file should hold: linear radiance
+// for EXR, display-encoded values in [0, 1] for PNG (see display_transform.hpp).
+Expected<std::vector<uint8_t>> encode_image(const Image& image, const EncodeOptions& options);
+Status write_image(const std::filesystem::path& path, const Image& image, const EncodeOptions& options);
+
+// Reads any image OpenImageIO knows (used by tests and the diff tools) as float.
+Expected<Image> read_image(const std::filesystem::path& path);
+
+}  // namespace pem
