@@ -10,7 +10,9 @@ option(PEM_WERROR "Treat compiler warnings as errors" $ENV{CI})
 option(PEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 add_library(pem_warnings INTERFACE)
-target_compile_options(pem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+target_compile_options(pem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  # Vulkan create-infos are written {sType} with the rest zeroed on purpose.
+  -Wno-missing-field-initializers)
 if(PEM_WERROR)
   target_compile_options(pem_warnings INTERFACE -Werror)
 endif()

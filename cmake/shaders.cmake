@@ -7,6 +7,7 @@ function(pem_add_shader out_list source)
   set(header ${CMAKE_CURRENT_BINARY_DIR}/include/shaders/${name}.h)
   add_custom_command(
     OUTPUT ${header}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/include/shaders
     COMMAND ${GLSLANG_VALIDATOR} --quiet -V --target-env vulkan1.1 -I${CMAKE_CURRENT_SOURCE_DIR} -o ${spv} ${CMAKE_CURRENT_SOURCE_DIR}/${source}
     COMMAND ${SPIRV_VAL} --target-env vulkan1.1 ${spv}
     COMMAND ${GLSLANG_VALIDATOR} --quiet -V --target-env vulkan1.1 -I${CMAKE_CURRENT_SOURCE_DIR} --vn ${var} -o ${header} ${CMAKE_CURRENT_SOURCE_DIR}/${source}

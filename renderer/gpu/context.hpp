@@ -1,0 +1,83 @@
+#pragma once
+// The headless Vulkan context: instance (no surface extensions), one physical device,
+// one graphics+compute queue, and the validation messages the layer reported.
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "core/expected.hpp"
+
+namespace pem::gpu {
+
+struct ContextOptions {
+  bool validation = false;     // enable VK_LAYER_KHRONOS_validation and capture its messages
+  std::string device_filter;   // case-insensitive substring of the device name; empty = best
+  std::chrono::milliseconds submit_timeout{60000};
+};
+
+// Reads PEM_VALIDATION=1 and PEM_DEVICE=<name substring> from the environment.
+ContextOptions context_options_from_environment();
+
+struct DeviceInfo {
+  std::string name;
+  std::string type;  // "discrete", "integrated", "virtual", "cpu", "other"
+  uint32_t api_version = 0;
+  std::string driver;
+  VkDeviceSize max_storage_buffer_range = 0;
+  uint32_t max_compute_workgroup_invocations = 0;
+};
+
+struct ValidationMessage {
+  std::string severity;  // "error" or "warning"
+  std::string text;
+};
+
+class Context {
+ public:
+  static Expected<std::unique_ptr<Context>> create(const ContextOptions& options);
+  ~Context();
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+
+  VkDevice device() const { return device_; }
+  VkPhysicalDevice physical_device() const { return physical_; }
+  uint32_t queue_family() const { return queue_family_; }
+  const DeviceInfo& info() const { return info_; }
+  bool validation_enabled() const { return messenger_ != VK_NULL_HANDLE; }
+
+  // Records commands with `record`, submits them and waits for the fence. A timeout
+  // or a lost device is returned as an error; the caller's resources stay valid.
+  Status submit_and_wait(const std::function<void(VkCommandBuffer)>& record);
+
+  Expected<uint32_t> find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags required,
+                                      VkMemoryPropertyFlags preferred) const;
+
+  std::vector<ValidationMessage> take_validation_messages();
+  void add_validation_message(ValidationMessage message);
+
+ private:
+  Context() = default;
+
+  VkInstance instance_ = VK_NULL_HANDLE;
+  VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+  VkPhysicalDevice physical_ = VK_NULL_HANDLE;
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkQueue queue_ = VK_NULL_HANDLE;
+  uint32_t queue_family_ = 0;
+  VkCommandPool command_pool_ = VK_NULL_HANDLE;
+  VkPhysicalDeviceMemoryProperties memory_{};
+  DeviceInfo info_;
+  std::chrono::milliseconds submit_timeout_{60000};
+
+  std::mutex queue_mutex_;
+  std::mutex messages_mutex_;
+  std::vector<ValidationMessage> messages_;
+};
+
+}  // namespace pem::gpu

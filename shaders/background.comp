@@ -1,0 +1,35 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// The background pass: one ray through each pixel centre, looked up in the probe
+// (bilinear between texel centres) exactly as spec/conventions.md says.
+layout(local_size_x = 8, local_size_y = 8) in;
+#include "equirect.glsl"
+
+layout(std430, binding = 0) readonly buffer Probe { float probe[]; };
+layout(std430, binding = 1) writeonly buffer Frame { vec4 frame[]; };
+layout(push_constant) uniform Params {
+  vec4 right;    // xyz: camera right, w: tan(yfov/2) * aspect
+  vec4 up;       // xyz: camera up, w: tan(yfov/2)
+  vec4 forward;  // xyz: view direction
+  uvec4 size;    // frame width, height; probe width, height
+  vec4 rotation; // cos R, sin R
+} params;
+
+vec3 texel(uint x, uint y) {
+  uint i = (y * params.size.z + x) * 3u;
+  return vec3(probe[i], probe[i + 1u], probe[i + 2u]);
+}
+
+void main() {
+  uvec2 pixel = gl_GlobalInvocationID.xy;
+  if (pixel.x >= params.size.x || pixel.y >= params.size.y) return;
+  vec2 ndc = vec2(2.0 * (float(pixel.x) + 0.5) / float(params.size.x) - 1.0,
+                  1.0 - 2.0 * (float(pixel.y) + 0.5) / float(params.size.y));
+  vec3 dir = normalize(params.forward.xyz + ndc.x * params.right.w * params.right.xyz +
+                       ndc.y * params.up.w * params.up.xyz);
+  vec2 uv = direction_to_uv(world_to_probe(dir, params.rotation.xy));
+  Bilinear b = bilinear_taps(uv, params.size.z, params.size.w);
+  vec3 top = mix(texel(b.x.x, b.y.x), texel(b.x.y, b.y.x), b.t.x);
+  vec3 bottom = mix(texel(b.x.x, b.y.y), texel(b.x.y, b.y.y), b.t.x);
+  frame[pixel.y * params.size.x + pixel.x] = vec4(mix(top, bottom, b.t.y), 0.0);
+}

@@ -1,0 +1,26 @@
+#pragma once
+// GPU tests share one Vulkan context per test process (created with the options of
+// the environment: the suite sets PEM_VALIDATION=1). Any validation message raised
+// during a test fails that test.
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "gpu/context.hpp"
+
+namespace pem::testing {
+
+gpu::Context* shared_gpu();     // null when no context could be made
+const char* shared_gpu_error();  // why, when it could not
+
+class GpuTest : public ::testing::Test {
+ protected:
+  void SetUp() override;
+  void TearDown() override;
+  gpu::Context& gpu() { return *ctx_; }
+
+ private:
+  gpu::Context* ctx_ = nullptr;
+};
+
+}  // namespace pem::testing

@@ -1,0 +1,79 @@
+#include <gtest/gtest.h>
+
+#include "gpu/buffer.hpp"
+#include "gpu/context.hpp"
+#include "gpu_test.hpp"
+
+namespace {
+
+using pem::testing::GpuTest;
+
+TEST_F(GpuTest, ContextChoosesADeviceAndReportsIt) {
+  EXPECT_FALSE(gpu().info().name.empty());
+  EXPECT_FALSE(gpu().info().type.empty());
+  EXPECT_GE(gpu().info().api_version, VK_API_VERSION_1_1);
+}
+
+TEST_F(GpuTest, SuiteRunsWithTheValidationLayer) {
+  EXPECT_TRUE(gpu().validation_enabled()) << "the test suite must run with PEM_VALIDATION=1";
+}
+
+TEST_F(GpuTest, BufferRoundTripsBytesThroughTheDevice) {
+  auto buffer = pem::gpu::Buffer::create(gpu(), 1024 * sizeof(float));
+  ASSERT_TRUE(buffer.ok()) << buffer.error().message;
+  std::vector<float> values(1024);
+  for (size_t i = 0; i < values.size(); ++i) values[i] = float(i) * 0.5f - 17.0f;
+  ASSERT_TRUE(buffer->upload(std::span<const float>(values)).ok());
+  auto back = buffer->download_as<float>(values.size());
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(*back, values);
+}
+
+TEST_F(GpuTest, UploadPastTheEndIsAnErrorNotACrash) {
+  auto buffer = pem::gpu::Buffer::create(gpu(), 16);
+  ASSERT_TRUE(buffer.ok());
+  std::vector<float> values(8, 1.0f);
+  const auto status = buffer->upload(std::span<const float>(values));
+  ASSERT_FALSE(status.ok());
+  EXPECT_EQ(status.error().code, pem::ErrorCode::Internal);
+}
+
+TEST(GpuContext, UnknownDeviceFilterIsAClearErrorListingTheDevices) {
+  pem::gpu::ContextOptions options;
+  options.device_filter = "no-such-device-name";
+  auto ctx = pem::gpu::Context::create(options);
+  ASSERT_FALSE(ctx.ok());
+  EXPECT_NE(ctx.error().message.find("no-such-device-name"), std::string::npos);
+  EXPECT_NE(ctx.error().message.find("devices:"), std::string::npos);
+}
+
+TEST(GpuContext, DeviceFilterMatchesCaseInsensitively) {
+  auto any = pem::gpu::Context::create({});
+  ASSERT_TRUE(any.ok()) << any.error().message;
+  std::string name = (*any)->info().name;
+  for (auto& c : name) c = char(std::toupper(static_cast<unsigned char>(c)));
+  pem::gpu::ContextOptions options;
+  options.device_filter = name.substr(0, 4);
+  auto chosen = pem::gpu::Context::create(options);
+  ASSERT_TRUE(chosen.ok()) << chosen.error().message;
+  EXPECT_EQ((*chosen)->info().name, (*any)->info().name);
+}
+
+}  // namespace
+
+namespace {
+
+TEST_F(pem::testing::GpuTest, ValidationLayerCapturesMisuse) {
+  // A zero-sized buffer breaks VUID-VkBufferCreateInfo-size-00912: the layer must say so.
+  VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+  info.size = 0;
+  info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  VkBuffer buffer = VK_NULL_HANDLE;
+  const VkResult result = vkCreateBuffer(gpu().device(), &info, nullptr, &buffer);
+  if (result == VK_SUCCESS) vkDestroyBuffer(gpu().device(), buffer, nullptr);
+  const auto messages = gpu().take_validation_messages();
+  ASSERT_FALSE(messages.empty());
+  EXPECT_EQ(messages.front().severity, "error");
+}
+
+}  // namespace
