@@ -59,11 +59,7 @@ TEST(GpuContext, DeviceFilterMatchesCaseInsensitively) {
   EXPECT_EQ((*chosen)->info().name, (*any)->info().name);
 }
 
-}  // namespace
-
-namespace {
-
-TEST_F(pem::testing::GpuTest, ValidationLayerCapturesMisuse) {
+TEST_F(GpuTest, ValidationLayerCapturesMisuse) {
   // A zero-sized buffer breaks VUID-VkBufferCreateInfo-size-00912: the layer must say so.
   VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
   info.size = 0;
