@@ -1,2 +1,53 @@
 #include <cstdio>
-int main() { std::puts("pemrender"); return 0; }
+#include <string>
+
+#include "commands.hpp"
+#include "status_map.hpp"
+
+namespace pem::cli {
+
+int fail(const Error& error) {
+  std::fprintf(stderr, "pemrender: %s\n", error.message.c_str());
+  return api::exit_code(error.code);
+}
+
+}  // namespace pem::cli
+
+namespace {
+
+void usage(std::FILE* out) {
+  std::fputs(
+      "usage: pemrender <command> [options]\n"
+      "\n"
+      "commands:\n"
+      "  render    render a request to PNG and/or EXR (pemrender render --help)\n"
+      "  devices   show the Vulkan device that would be chosen\n"
+      "\n"
+      "environment: PEM_DEVICE=<name substring> picks a device, PEM_VALIDATION=1 enables\n"
+      "the Vulkan validation layer.\n",
+      out);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return 64;
+  }
+  const std::string command = argv[1];
+  const pem::cli::Args args(argv + 2, argv + argc);
+  if (command == "render") return pem::cli::render_command(args);
+  if (command == "devices") return pem::cli::devices_command(args);
+  if (command == "--help" || command == "-h" || command == "help") {
+    usage(stdout);
+    return 0;
+  }
+  if (command == "--version") {
+    std::puts("pemrender " PEM_VERSION);
+    return 0;
+  }
+  std::fprintf(stderr, "pemrender: unknown command '%s'\n", command.c_str());
+  usage(stderr);
+  return 64;
+}

@@ -1,0 +1,29 @@
+#pragma once
+// One render request carried out: probe loaded, frame rendered, images encoded. The
+// command line and the service are thin shells over these calls.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/expected.hpp"
+#include "gpu/context.hpp"
+#include "image/image.hpp"
+#include "render_request.hpp"
+
+namespace pem::api {
+
+struct RenderResult {
+  Image frame;                     // RGBA linear radiance, alpha = coverage
+  std::vector<std::string> notes;  // what was done to the inputs, for the log
+};
+
+// Paths in `request` must already be resolved (resolve_paths).
+Expected<RenderResult> render(gpu::Context& ctx, const RenderRequest& request);
+
+// EXR: the linear frame unchanged, alpha = coverage. PNG: exposure, tone curve and sRGB,
+// 8 or 16 bits; alpha only where the background is transparent, since a viewer would
+// otherwise hide every background pixel.
+Expected<std::vector<uint8_t>> encode_output(const Image& frame, const OutputOptions& output,
+                                             BackgroundMode background);
+
+}  // namespace pem::api

@@ -1,0 +1,63 @@
+#pragma once
+// The render request: one JSON schema for the command line and the service. Parsing is
+// strict: an unknown field is an error naming it (metadata fields `name`, `reference`,
+// `pose` and any `x-...` are ignored), and each field error gives its JSON path.
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "core/expected.hpp"
+#include "frame/camera.hpp"
+#include "image/display_transform.hpp"
+#include "image/image_io.hpp"
+
+namespace pem::api {
+
+enum class Quality { Draft, Balanced, High, Reference };
+enum class PemFilter { Fast, Exact };
+enum class MaterialOverride { None, Lambert, Mirror };
+enum class BackgroundMode { Probe, Transparent, Colour };
+
+struct OutputOptions {
+  ImageFormat format = ImageFormat::Png;
+  DisplayOptions display;  // PNG only: exposure and tone curve
+  int bit_depth = 8;       // PNG: 8 or 16
+  bool half = false;       // EXR: half floats
+};
+
+struct RenderRequest {
+  std::string scene = "default";  // a glTF/GLB path, or "default"
+  std::string probe = "default";  // an .hdr/.exr path, or "default"
+  double probe_rotation_deg = 0.0;
+  std::optional<Camera> camera;   // absent: the scene's camera, else an automatic view
+  uint32_t width = 512;
+  uint32_t height = 512;
+  Quality quality = Quality::Balanced;
+  std::optional<uint32_t> lights;
+  std::optional<uint32_t> shadow_map_size;
+  std::optional<uint32_t> pem_width;
+  std::optional<PemFilter> pem_filter;
+  std::optional<uint32_t> samples;  // reference quality only
+  MaterialOverride material_override = MaterialOverride::None;
+  std::optional<double> glossiness;
+  BackgroundMode background = BackgroundMode::Probe;
+  std::array<float, 3> background_colour{0, 0, 0};
+  OutputOptions output;
+};
+
+struct RequestLimits {
+  uint32_t max_width = 8192;
+  uint32_t max_height = 8192;
+  uint64_t max_pixels = 8192ull * 8192ull;
+};
+
+Expected<RenderRequest> parse_render_request(const nlohmann::json& json, const RequestLimits& limits = {});
+Expected<RenderRequest> parse_render_request_text(const std::string& text, const RequestLimits& limits = {});
+
+// Resolves relative scene and probe paths against `base` ("default" stays as it is).
+RenderRequest resolve_paths(RenderRequest request, const std::filesystem::path& base);
+
+}  // namespace pem::api

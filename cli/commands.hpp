@@ -1,0 +1,19 @@
+#pragma once
+// The `pemrender` subcommands. Each returns the process exit code; errors are printed
+// once, with the exit code from api/status_map.
+#include <string>
+#include <vector>
+
+#include "core/expected.hpp"
+
+namespace pem::cli {
+
+using Args = std::vector<std::string>;
+
+int render_command(const Args& args);
+int devices_command(const Args& args);
+
+// Prints "pemrender: <message>" to stderr and returns the error's exit code.
+int fail(const Error& error);
+
+}  // namespace pem::cli
