@@ -1,0 +1,111 @@
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "render_request.hpp"
+#include "shared_assets.hpp"
+#include "status_map.hpp"
+
+namespace {
+
+using pem::api::parse_render_request_text;
+
+TEST(RenderRequest, EmptyObjectGivesTheDefaults) {
+  auto r = parse_render_request_text("{}");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->scene, "default");
+  EXPECT_EQ(r->probe, "default");
+  EXPECT_EQ(r->width, 512u);
+  EXPECT_EQ(r->height, 512u);
+  EXPECT_FALSE(r->camera.has_value());
+}
+
+TEST(RenderRequest, UnknownFieldIsAnErrorNamingIt) {
+  auto r = parse_render_request_text(R"({"widht": 64})");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, pem::ErrorCode::InvalidArgument);
+  EXPECT_NE(r.error().message.find(".widht"), std::string::npos) << r.error().message;
+}
+
+TEST(RenderRequest, UnknownNestedFieldGivesItsJsonPath) {
+  auto r = parse_render_request_text(R"({"camera": {"position": [0,0,1], "target": [0,0,0], "fov": 3}})");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("request.camera.fov"), std::string::npos) << r.error().message;
+}
+
+TEST(RenderRequest, MetadataFieldsAreIgnored) {
+  auto r = parse_render_request_text(R"({"name": "x", "reference": {"a": 1}, "pose": 3, "x-note": "hi"})");
+  EXPECT_TRUE(r.ok()) << r.error().message;
+}
+
+TEST(RenderRequest, WrongTypeSaysWhatWasExpected) {
+  auto r = parse_render_request_text(R"({"camera": {"position": [0, "a", 1], "target": [0,0,0]}})");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("request.camera.position[1]: must be a number"), std::string::npos)
+      << r.error().message;
+}
+
+TEST(RenderRequest, ChoiceFieldsListTheAllowedValues) {
+  auto r = parse_render_request_text(R"({"output": {"tonemap": "filmic"}})");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("filmic"), std::string::npos) << r.error().message;
+}
+
+TEST(RenderRequest, SizeOverTheLimitIsALimitError) {
+  pem::api::RequestLimits limits;
+  limits.max_pixels = 100;
+  auto r = parse_render_request_text(R"({"width": 11, "height": 10})", limits);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, pem::ErrorCode::LimitExceeded);
+  EXPECT_EQ(pem::api::http_status(r.error().code), 413);
+}
+
+TEST(RenderRequest, ZeroOrFractionalSizeIsRefused) {
+  EXPECT_FALSE(parse_render_request_text(R"({"width": 0})").ok());
+  EXPECT_FALSE(parse_render_request_text(R"({"height": 2.5})").ok());
+}
+
+TEST(RenderRequest, BackgroundTakesAModeOrAColour) {
+  auto colour = parse_render_request_text(R"({"background": [0.1, 0.2, 0.3]})");
+  ASSERT_TRUE(colour.ok());
+  EXPECT_EQ(colour->background, pem::api::BackgroundMode::Colour);
+  EXPECT_FLOAT_EQ(colour->background_colour[2], 0.3f);
+  auto transparent = parse_render_request_text(R"({"background": "transparent"})");
+  ASSERT_TRUE(transparent.ok());
+  EXPECT_EQ(transparent->background, pem::api::BackgroundMode::Transparent);
+}
+
+TEST(RenderRequest, InvalidJsonIsAnInvalidArgument) {
+  auto r = parse_render_request_text("{\"width\": ");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, pem::ErrorCode::InvalidArgument);
+}
+
+TEST(RenderRequest, RelativePathsResolveAgainstTheBase) {
+  auto r = parse_render_request_text(R"({"scene": "a/b.gltf", "probe": "/abs/p.hdr"})");
+  ASSERT_TRUE(r.ok());
+  const auto resolved = pem::api::resolve_paths(*r, "/base/dir");
+  EXPECT_EQ(resolved.scene, "/base/dir/a/b.gltf");
+  EXPECT_EQ(resolved.probe, "/abs/p.hdr");
+}
+
+TEST(RenderRequest, EverySharedReferenceCaseParses) {
+  PEM_REQUIRE_SHARED();
+  const auto dir = pem::testing::shared_dir() / "reference/cases";
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".json") continue;
+    std::ifstream in(entry.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    auto r = parse_render_request_text(text.str());
+    EXPECT_TRUE(r.ok()) << entry.path() << ": " << r.error().message;
+    ++count;
+  }
+  EXPECT_GT(count, 0);
+}
+
+}  // namespace
