@@ -2,6 +2,7 @@
 
 #include "gpu/buffer.hpp"
 #include "gpu/context.hpp"
+#include "gpu/image.hpp"
 #include "gpu_test.hpp"
 
 namespace {
@@ -70,6 +71,24 @@ TEST_F(GpuTest, ValidationLayerCapturesMisuse) {
   const auto messages = gpu().take_validation_messages();
   ASSERT_FALSE(messages.empty());
   EXPECT_EQ(messages.front().severity, "error");
+}
+
+TEST_F(GpuTest, DeviceImageRoundTripsFloatTexelsBitExactly) {
+  auto image = pem::gpu::DeviceImage::create(gpu(), 13, 7, VK_FORMAT_R32G32B32A32_SFLOAT,
+                                             VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
+  ASSERT_TRUE(image.ok()) << image.error().message;
+  std::vector<float> texels(13 * 7 * 4);
+  for (size_t i = 0; i < texels.size(); ++i) texels[i] = float(i) * 1.25e3f - 1e-30f;
+  ASSERT_TRUE(image->upload(std::as_bytes(std::span<const float>(texels))).ok());
+  std::vector<float> back(texels.size());
+  ASSERT_TRUE(image->download(std::as_writable_bytes(std::span<float>(back))).ok());
+  EXPECT_EQ(back, texels);
+}
+
+TEST_F(GpuTest, BufferLargerThanTheDeviceHeapIsAnOutOfMemoryError) {
+  auto buffer = pem::gpu::Buffer::create(gpu(), VkDeviceSize(1) << 52, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  ASSERT_FALSE(buffer.ok());
+  EXPECT_EQ(buffer.error().code, pem::ErrorCode::OutOfMemory) << buffer.error().message;
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "gpu/buffer.hpp"
 
 #include <cstring>
+#include <string>
 #include <utility>
 
 #include "gpu/vk_result.hpp"
@@ -18,6 +19,10 @@ Expected<Buffer> Buffer::create(Context& ctx, VkDeviceSize size, VkBufferUsageFl
 Expected<Buffer> Buffer::create_with(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage,
                                      VkMemoryPropertyFlags required, VkMemoryPropertyFlags preferred) {
   if (size == 0) return make_error(ErrorCode::Internal, "zero-sized GPU buffer requested");
+  if ((usage & VK_BUFFER_USAGE_STORAGE_BUFFER_BIT) && size > ctx.info().max_storage_buffer_range)
+    return make_error(ErrorCode::LimitExceeded, "a storage buffer of " + std::to_string(size) +
+                                                    " bytes exceeds the device's limit of " +
+                                                    std::to_string(ctx.info().max_storage_buffer_range));
   Buffer b;
   b.ctx_ = &ctx;
   b.size_ = size;
@@ -29,14 +34,20 @@ Expected<Buffer> Buffer::create_with(Context& ctx, VkDeviceSize size, VkBufferUs
   VkMemoryRequirements req;
   vkGetBufferMemoryRequirements(ctx.device(), b.buffer_, &req);
   PEM_TRY(type, ctx.find_memory_type(req.memoryTypeBits, required, preferred));
+  VkPhysicalDeviceMemoryProperties props;
+  vkGetPhysicalDeviceMemoryProperties(ctx.physical_device(), &props);
+  // Checked here because asking for more than a heap holds is invalid usage, not an error code.
+  const VkDeviceSize heap = props.memoryHeaps[props.memoryTypes[type].heapIndex].size;
+  if (req.size > heap)
+    return make_error(ErrorCode::OutOfMemory, "a GPU buffer of " + std::to_string(req.size) +
+                                                  " bytes is larger than the device memory heap (" +
+                                                  std::to_string(heap) + " bytes)");
   VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
   alloc.allocationSize = req.size;
   alloc.memoryTypeIndex = type;
   PEM_VK(vkAllocateMemory(ctx.device(), &alloc, nullptr, &b.memory_));
   PEM_VK(vkBindBufferMemory(ctx.device(), b.buffer_, b.memory_, 0));
 
-  VkPhysicalDeviceMemoryProperties props;
-  vkGetPhysicalDeviceMemoryProperties(ctx.physical_device(), &props);
   const VkMemoryPropertyFlags host = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
   if ((props.memoryTypes[type].propertyFlags & host) == host)
     PEM_VK(vkMapMemory(ctx.device(), b.memory_, 0, VK_WHOLE_SIZE, 0, &b.mapped_));
