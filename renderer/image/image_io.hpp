@@ -21,6 +21,9 @@ struct ProbeFileInfo {
   std::vector<std::string> notes;     // what was done to the input: grey expanded, alpha dropped, ...
 };
 
+// Probes with more texels are refused (LimitExceeded) before their pixels are allocated.
+inline constexpr uint64_t kMaxProbeTexels = uint64_t(16384) * 8192;
+
 struct LoadedProbe {
   Image image;  // 3 channels, linear float
   ProbeFileInfo info;
@@ -28,6 +31,9 @@ struct LoadedProbe {
 
 // Reads a .hdr (Radiance RGBE) or .exr probe into linear float RGB. Pixel values are
 // used as the file holds them (RGBE decodes as m * 2^(e - 136)); no colour transform.
+// The format comes from the file's magic bytes, else from the extension or hint
+// ("hdr", ".exr", "name.hdr": case-insensitive). Texels that are NaN or infinite are
+// an InvalidArgument error: every integral over the probe would be poisoned by them.
 Expected<LoadedProbe> read_probe(const std::filesystem::path& path);
 Expected<LoadedProbe> read_probe_memory(std::span<const uint8_t> bytes, const std::string& format_hint);
 
@@ -40,11 +46,15 @@ struct EncodeOptions {
 };
 
 // Encodes an image whose values are already what the file should hold: linear radiance
-// for EXR, display-encoded values in [0, 1] for PNG (see display_transform.hpp).
+// for EXR, display-encoded values in [0, 1] for PNG (see display_transform.hpp), which
+// are clamped and quantised as round(v * maxval), NaN as 0. Channels: 1 (Y), 2 (Y, A),
+// 3 (R, G, B) or 4 (R, G, B, A); PNG alpha is written as is, never un-premultiplied.
 Expected<std::vector<uint8_t>> encode_image(const Image& image, const EncodeOptions& options);
 Status write_image(const std::filesystem::path& path, const Image& image, const EncodeOptions& options);
 
-// Reads any image OpenImageIO knows (used by tests and the diff tools) as float.
+// Reads any image OpenImageIO knows (used by tests and the diff tools) as float,
+// keeping the file's channel count and its values as stored (colour is never multiplied
+// by alpha); 8/16-bit files come back as code / maxval.
 Expected<Image> read_image(const std::filesystem::path& path);
 
 }  // namespace pem
