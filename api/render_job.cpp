@@ -4,6 +4,7 @@
 #include "image/display_transform.hpp"
 #include "image/image_io.hpp"
 #include "probe/default_sky.hpp"
+#include "probe/probe_validation.hpp"
 
 namespace pem::api {
 namespace {
@@ -41,8 +42,12 @@ Expected<RenderResult> render(gpu::Context& ctx, const RenderRequest& request) {
     return make_error(ErrorCode::Unsupported, "rendering glTF scenes is not implemented yet (scene: " +
                                                   request.scene + "); use \"scene\": \"default\"");
   RenderResult result;
-  PEM_TRY(probe, load_probe(request.probe));
-  for (auto& note : probe.info.notes) result.notes.push_back(note);
+  PEM_TRY(loaded, load_probe(request.probe));
+  for (auto& note : loaded.info.notes) result.notes.push_back(note);
+  // Rotation is applied to lookup directions, never by resampling the probe.
+  PEM_TRY(probe, validate_probe(std::move(loaded.image), ProbeValidationOptions{}));
+  if (probe.report.negative_clamped > 0)
+    result.notes.push_back(std::to_string(probe.report.negative_clamped) + " negative probe values clamped to 0");
   result.notes.push_back("scene: the built-in default scene is empty for now; the frame is background only");
 
   PEM_TRY(basis, make_camera_basis(request.camera.value_or(default_camera()), request.width, request.height));

@@ -21,6 +21,7 @@ void usage(std::FILE* out) {
       "\n"
       "commands:\n"
       "  render    render a request to PNG and/or EXR (pemrender render --help)\n"
+      "  probe     inspect a probe: statistics and median-cut lights (pemrender probe --help)\n"
       "  devices   show the Vulkan device that would be chosen\n"
       "\n"
       "environment: PEM_DEVICE=<name substring> picks a device, PEM_VALIDATION=1 enables\n"
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
   const pem::cli::Args args(argv + 2, argv + argc);
   if (command == "render") return pem::cli::render_command(args);
   if (command == "devices") return pem::cli::devices_command(args);
+  if (command == "probe") return pem::cli::probe_command(args);
   if (command == "--help" || command == "-h" || command == "help") {
     usage(stdout);
     return 0;
