@@ -1,0 +1,93 @@
+#include "frame/gbuffer_pass.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "shaders/gbuffer.frag.h"
+#include "shaders/gbuffer.vert.h"
+
+namespace pem {
+namespace {
+
+struct GBufferParams {
+  float eye[4];
+  float right[4];
+  float up[4];
+  float forward[4];
+  uint32_t material[4];
+};
+
+void store(float (&dst)[4], const glm::dvec3& v, double w) {
+  dst[0] = float(v.x);
+  dst[1] = float(v.y);
+  dst[2] = float(v.z);
+  dst[3] = float(w);
+}
+
+// The near plane sits a small fraction of the way to the scene's far side: with reversed
+// depth this costs no precision, and geometry closer than it is clipped.
+double near_distance(const Bounds& bounds, const glm::dvec3& eye) {
+  const glm::dvec3 centre = (glm::dvec3(bounds.min) + glm::dvec3(bounds.max)) * 0.5;
+  const double reach = glm::length(centre - eye) + 0.5 * glm::length(glm::dvec3(bounds.max) - glm::dvec3(bounds.min));
+  return std::max(reach * 1e-6, 1e-30);
+}
+
+}  // namespace
+
+Expected<GBufferPass> GBufferPass::create(gpu::Context& ctx) {
+  gpu::RasterPipelineDesc desc;
+  desc.vertex_spirv = gbuffer_vert;
+  desc.fragment_spirv = gbuffer_frag;
+  desc.vertex_attributes = {VK_FORMAT_R32G32B32_SFLOAT, VK_FORMAT_R32G32B32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT,
+                            VK_FORMAT_R32G32_SFLOAT};
+  desc.color_formats = {VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT};
+  desc.depth_format = VK_FORMAT_D32_SFLOAT;
+  desc.push_constant_bytes = sizeof(GBufferParams);
+  desc.storage_buffers = 1;
+  GBufferPass pass;
+  pass.ctx_ = &ctx;
+  PEM_TRY(pipeline, gpu::RasterPipeline::create(ctx, desc));
+  pass.pipeline_ = std::move(pipeline);
+  return pass;
+}
+
+Expected<GBuffer> GBufferPass::render(const GpuMesh& mesh, const CameraBasis& camera) const {
+  GBuffer g;
+  PEM_TRY(targets, pipeline_.make_targets(camera.width, camera.height));
+  g.targets = std::move(targets);
+  GBufferParams base{};
+  store(base.eye, camera.position, 1.0);
+  store(base.right, camera.right, 1.0 / camera.tan_half_x);
+  store(base.up, camera.up, 1.0 / camera.tan_half_y);
+  store(base.forward, camera.forward, near_distance(mesh.bounds, camera.position));
+  std::vector<GBufferParams> params(mesh.primitives.size(), base);
+  std::vector<gpu::DrawRange> draws;
+  for (size_t i = 0; i < mesh.primitives.size(); ++i) {
+    params[i].material[0] = mesh.primitives[i].material;
+    draws.push_back({mesh.primitives[i].first_index, mesh.primitives[i].index_count,
+                     gpu::push_bytes(params[i])});
+  }
+  PEM_TRY(arena, gpu::DescriptorArena::create(*ctx_, 1, 1));
+  const std::array<const gpu::Buffer*, 4> vertex{&mesh.positions, &mesh.normals, &mesh.colors, &mesh.uv0};
+  const std::array<const gpu::Buffer*, 1> storage{&mesh.materials};
+  const float clear[4] = {0, 0, 0, 0};
+  Status recorded = ok_status();
+  PEM_CHECK(ctx_->submit_and_wait([&](VkCommandBuffer cmd) {
+    recorded = pipeline_.record(cmd, arena, g.targets, vertex, mesh.indices, storage, draws, clear, 0.0f);
+  }));
+  PEM_CHECK(recorded);
+  return g;
+}
+
+Expected<Image> download_target(const gpu::DeviceImage& image) {
+  if (image.format() != VK_FORMAT_R32G32B32A32_SFLOAT)
+    return make_error(ErrorCode::Internal, "download_target reads RGBA float images only");
+  Image out = Image::make(image.width(), image.height(), 4);
+  PEM_CHECK(image.download(std::as_writable_bytes(std::span<float>(out.pixels))));
+  return out;
+}
+
+}  // namespace pem

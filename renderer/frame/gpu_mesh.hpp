@@ -1,0 +1,24 @@
+#pragma once
+// A scene's triangles and materials on the device: one buffer per vertex attribute,
+// a 32-bit index buffer, and a storage buffer of per-material constants.
+#include <vector>
+
+#include "core/expected.hpp"
+#include "gpu/buffer.hpp"
+#include "gpu/context.hpp"
+#include "scene/scene.hpp"
+
+namespace pem {
+
+struct GpuMesh {
+  gpu::Buffer positions, normals, colors, uv0;
+  gpu::Buffer indices;
+  gpu::Buffer materials;  // MaterialData of shaders/gbuffer.frag, one per scene material
+  std::vector<Primitive> primitives;
+  Bounds bounds;
+};
+
+// Fails on an empty scene (nothing to draw) with InvalidArgument.
+Expected<GpuMesh> upload_mesh(gpu::Context& ctx, const Scene& scene);
+
+}  // namespace pem

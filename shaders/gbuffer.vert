@@ -1,0 +1,31 @@
+#version 450
+// The G-buffer pass: the conventions' pinhole camera as a reversed, infinite-far
+// projection (depth = near / view distance), so pixel centres sample the same rays as
+// frame/camera.cpp and depth precision holds at every scene scale.
+layout(location = 0) in vec3 in_position;
+layout(location = 1) in vec3 in_normal;
+layout(location = 2) in vec4 in_color;
+layout(location = 3) in vec2 in_uv0;
+
+layout(push_constant) uniform Params {
+  vec4 eye;      // xyz: camera position
+  vec4 right;    // xyz: camera right, w: 1 / tan_half_x
+  vec4 up;       // xyz: camera up, w: 1 / tan_half_y
+  vec4 forward;  // xyz: view direction, w: near distance
+  uvec4 material;
+} params;
+
+layout(location = 0) out vec3 out_position;
+layout(location = 1) out vec3 out_normal;
+layout(location = 2) out vec4 out_color;
+layout(location = 3) out vec2 out_uv0;
+
+void main() {
+  vec3 d = in_position - params.eye.xyz;
+  gl_Position = vec4(dot(d, params.right.xyz) * params.right.w, -dot(d, params.up.xyz) * params.up.w,
+                     params.forward.w, dot(d, params.forward.xyz));
+  out_position = in_position;
+  out_normal = in_normal;
+  out_color = in_color;
+  out_uv0 = in_uv0;
+}
