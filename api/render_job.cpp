@@ -1,6 +1,17 @@
 #include "render_job.hpp"
 
+#include <cmath>
+#include <numbers>
+
+#include <glm/geometric.hpp>
+
 #include "frame/background_pass.hpp"
+#include "frame/gbuffer_pass.hpp"
+#include "frame/gpu_mesh.hpp"
+#include "frame/shading_pass.hpp"
+#include "lighting/probe_lighting.hpp"
+#include "scene/default_scene.hpp"
+#include "scene/gltf_import.hpp"
 #include "image/display_transform.hpp"
 #include "image/image_io.hpp"
 #include "probe/default_sky.hpp"
@@ -9,9 +20,37 @@
 namespace pem::api {
 namespace {
 
-// Without a scene camera or an explicit one: eye height above a ground at y = 0,
-// looking slightly down toward the origin.
-Camera default_camera() { return Camera{{0.0, 1.2, 5.0}, {0.0, 0.5, 0.0}, {0.0, 1.0, 0.0}, 40.0}; }
+// Without an explicit or a scene camera: a 3/4 view from the front right, above, framing
+// the bounding sphere of the scene (or eye height above the origin for an empty scene).
+Camera automatic_camera(const Bounds& bounds) {
+  if (bounds.empty()) return Camera{{0.0, 1.2, 5.0}, {0.0, 0.5, 0.0}, {0.0, 1.0, 0.0}, 40.0};
+  const glm::dvec3 lo(bounds.min), hi(bounds.max);
+  const glm::dvec3 centre = 0.5 * (lo + hi);
+  const double radius = std::max(0.5 * glm::length(hi - lo), 1e-9);
+  const double yfov = 40.0;
+  const double distance = 1.1 * radius / std::sin(0.5 * yfov * std::numbers::pi / 180.0);
+  const glm::dvec3 from = glm::normalize(glm::dvec3(0.55, 0.35, 0.75));
+  return Camera{centre + distance * from, centre, {0.0, 1.0, 0.0}, yfov};
+}
+
+Expected<Scene> load_scene(const std::string& scene) {
+  if (scene == "default") return make_default_scene();
+  return import_gltf(scene);
+}
+
+// The overrides of spec/conventions.md act on the materials before upload: a mirror is
+// white, Lambert keeps the base colour; both ignore alpha.
+void apply_override(Scene& scene, MaterialOverride override) {
+  if (override != MaterialOverride::Mirror) return;
+  for (Material& m : scene.materials) m.base_color_factor = glm::vec4(1.0f);
+  std::fill(scene.colors.begin(), scene.colors.end(), glm::vec4(1.0f));
+}
+
+Glossiness shading_glossiness(const RenderRequest& r) {
+  if (r.material_override == MaterialOverride::Mirror) return Glossiness{1.0};
+  if (r.glossiness) return Glossiness{*r.glossiness};
+  return Glossiness{0.0};
+}
 
 Expected<LoadedProbe> load_probe(const std::string& probe) {
   if (probe == "default") {
@@ -38,9 +77,6 @@ void fill_background(Image& frame, const RenderRequest& request) {
 }  // namespace
 
 Expected<RenderResult> render(gpu::Context& ctx, const RenderRequest& request) {
-  if (request.scene != "default")
-    return make_error(ErrorCode::Unsupported, "rendering glTF scenes is not implemented yet (scene: " +
-                                                  request.scene + "); use \"scene\": \"default\"");
   RenderResult result;
   PEM_TRY(loaded, load_probe(request.probe));
   for (auto& note : loaded.info.notes) result.notes.push_back(note);
@@ -48,9 +84,42 @@ Expected<RenderResult> render(gpu::Context& ctx, const RenderRequest& request) {
   PEM_TRY(probe, validate_probe(std::move(loaded.image), ProbeValidationOptions{}));
   if (probe.report.negative_clamped > 0)
     result.notes.push_back(std::to_string(probe.report.negative_clamped) + " negative probe values clamped to 0");
-  result.notes.push_back("scene: the built-in default scene is empty for now; the frame is background only");
+  PEM_TRY(scene, load_scene(request.scene));
+  for (auto& w : scene.warnings) result.notes.push_back("scene: " + w);
+  apply_override(scene, request.material_override);
 
-  PEM_TRY(basis, make_camera_basis(request.camera.value_or(default_camera()), request.width, request.height));
+  Camera camera = automatic_camera(scene.bounds);
+  if (scene.camera) camera = Camera{scene.camera->position, scene.camera->target, scene.camera->up, scene.camera->yfov_deg};
+  if (request.camera) camera = *request.camera;
+  PEM_TRY(basis, make_camera_basis(camera, request.width, request.height));
+
+  if (scene.triangle_count() > 0) {
+    PEM_TRY(mesh, upload_mesh(ctx, scene));
+    PEM_TRY(pass, GBufferPass::create(ctx));
+    PEM_TRY(gbuffer, pass.render(mesh, basis));
+    ProbeLightingParams params;
+    params.lights = 1;  // without shadows the whole probe's stack is the sum of every region's
+    params.pem.base_width = request.pem_width.value_or(256);
+    params.pem.filter = request.pem_filter.value_or(PemFilter::Fast);
+    const Glossiness g = shading_glossiness(request);
+    params.pem.min_glossiness = params.pem.max_glossiness = g.value;
+    PEM_TRY(lighting, build_probe_lighting(ctx, probe.image, params));
+    UnshadowedShading shading;
+    shading.glossiness = g;
+    shading.rotation = Degrees{request.probe_rotation_deg};
+    shading.background = request.background == BackgroundMode::Probe         ? Background::Probe
+                         : request.background == BackgroundMode::Transparent ? Background::Transparent
+                                                                             : Background::Colour;
+    shading.background_colour = request.background_colour;
+    PEM_TRY(frame, shade_unshadowed(ctx, gbuffer, basis, probe.image, lighting.pems.stacks.at(0), shading));
+    result.frame = std::move(frame);
+    result.notes.push_back("shading: image-based lighting through the probe's PEM stack; shadows are not rendered yet");
+    if (request.material_override == MaterialOverride::None)
+      result.notes.push_back("materials: shaded as Lambertian with their base colour (the metallic-roughness model is not applied yet)");
+    return result;
+  }
+
+  result.notes.push_back("scene: no triangles; the frame is background only");
   if (request.background == BackgroundMode::Probe) {
     PEM_TRY(frame, render_background(ctx, probe.image, Degrees{request.probe_rotation_deg}, basis));
     result.frame = std::move(frame);

@@ -13,11 +13,11 @@
 #include "frame/camera.hpp"
 #include "image/display_transform.hpp"
 #include "image/image_io.hpp"
+#include "pem/pem_levels.hpp"
 
 namespace pem::api {
 
 enum class Quality { Draft, Balanced, High, Reference };
-enum class PemFilter { Fast, Exact };
 enum class MaterialOverride { None, Lambert, Mirror };
 enum class BackgroundMode { Probe, Transparent, Colour };
 

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "gpu/context.hpp"
+#include "lighting/probe_lighting.hpp"
 #include "image/display_transform.hpp"
 #include "image/image_io.hpp"
 #include "probe/equirect.hpp"
@@ -20,7 +22,12 @@ constexpr const char* kProbeHelp =
     "usage: pemrender probe info FILE [--lights N] [--split median|variance] [--sanitize]\n"
     "                            [--json] [--partition OUT.png]\n"
     "Reports resolution, peak and mean luminance, the solid-angle-weighted energy and, with\n"
-    "--lights, the median-cut lights. --partition draws the regions and lights on the probe.\n";
+    "--lights, the median-cut lights. --partition draws the regions and lights on the probe.\n"
+    "\n"
+    "usage: pemrender probe pem FILE --lights N --light I --level K [--filter fast|exact]\n"
+    "                           [--pem-width W] [--device NAME] -o OUT.exr\n"
+    "Writes level K of light I's partial environment map (linear radiance, zero outside\n"
+    "its footprint) and prints the level's glossiness, footprint and energy.\n";
 
 struct ProbeInfoArgs {
   std::string file;
@@ -167,6 +174,101 @@ int probe_info(const Args& args) {
   return 0;
 }
 
+struct ProbePemArgs {
+  std::string file, output, device;
+  uint32_t lights = 0, light = 0, level = 0;
+  bool have_light = false, have_level = false;
+  PemBuildParams pem;
+};
+
+Expected<uint32_t> count_arg(const std::string& flag, const std::string& v, long min, long max) {
+  char* end = nullptr;
+  const long n = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end || n < min || n > max)
+    return make_error(ErrorCode::InvalidArgument,
+                      flag + " must be an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+  return uint32_t(n);
+}
+
+Expected<ProbePemArgs> parse_pem(const Args& args) {
+  ProbePemArgs p;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (!a.empty() && a[0] == '-') {
+      if (i + 1 >= args.size()) return make_error(ErrorCode::InvalidArgument, a + " needs a value");
+      const std::string& v = args[++i];
+      if (a == "-o") {
+        p.output = v;
+      } else if (a == "--device") {
+        p.device = v;
+      } else if (a == "--filter") {
+        if (v != "fast" && v != "exact") return make_error(ErrorCode::InvalidArgument, "--filter must be fast or exact");
+        p.pem.filter = v == "fast" ? PemFilter::Fast : PemFilter::Exact;
+      } else if (a == "--lights") {
+        PEM_TRY(n, count_arg(a, v, 1, 65536));
+        p.lights = n;
+      } else if (a == "--light") {
+        PEM_TRY(n, count_arg(a, v, 0, 65535));
+        p.light = n;
+        p.have_light = true;
+      } else if (a == "--level") {
+        PEM_TRY(n, count_arg(a, v, 0, 63));
+        p.level = n;
+        p.have_level = true;
+      } else if (a == "--pem-width") {
+        PEM_TRY(n, count_arg(a, v, 8, 8192));
+        p.pem.base_width = n;
+      } else {
+        return make_error(ErrorCode::InvalidArgument, "unknown option " + a);
+      }
+    } else if (p.file.empty()) {
+      p.file = a;
+    } else {
+      return make_error(ErrorCode::InvalidArgument, "one probe file only");
+    }
+  }
+  if (p.file.empty() || p.output.empty() || p.lights == 0 || !p.have_light || !p.have_level)
+    return make_error(ErrorCode::InvalidArgument, "probe pem needs FILE, --lights, --light, --level and -o");
+  if (p.light >= p.lights)
+    return make_error(ErrorCode::InvalidArgument, "--light must be below --lights (" + std::to_string(p.lights) + ")");
+  return p;
+}
+
+int probe_pem(const Args& args) {
+  auto parsed = parse_pem(args);
+  if (!parsed.ok()) return fail(parsed.error());
+  auto loaded = read_probe(parsed->file);
+  if (!loaded.ok()) return fail(loaded.error());
+  auto probe = validate_probe(std::move(loaded->image), {});
+  if (!probe.ok()) return fail(probe.error());
+
+  auto options = gpu::context_options_from_environment();
+  if (!parsed->device.empty()) options.device_filter = parsed->device;
+  auto ctx = gpu::Context::create(options);
+  if (!ctx.ok()) return fail(ctx.error());
+  auto lighting = build_probe_lighting(**ctx, probe->image, {parsed->lights, SplitMethod::MedianEnergy, parsed->pem});
+  if (!lighting.ok()) return fail(lighting.error());
+  if (parsed->light >= lighting->pems.stacks.size())
+    return fail(make_error(ErrorCode::InvalidArgument, "the probe gave only " +
+                                                           std::to_string(lighting->pems.stacks.size()) + " lights"));
+  const PemStack& stack = lighting->pems.stacks[parsed->light];
+  if (parsed->level >= stack.levels.size())
+    return fail(make_error(ErrorCode::InvalidArgument,
+                           "--level must be below " + std::to_string(stack.levels.size()) + " (levels in the stack)"));
+  const PemLevel& level = stack.levels[parsed->level];
+  EncodeOptions exr;
+  exr.format = ImageFormat::Exr;
+  const Status written = write_image(parsed->output, pem_level_image(level), exr);
+  if (!written.ok()) return fail(written.error());
+  const RadiantEnergy e = pem_level_energy(level);
+  std::printf("light %u level %u: %ux%u, g = %.6g, footprint [%u %u %u %u], energy [%.6g %.6g %.6g], %zu bytes\n",
+              parsed->light, parsed->level, level.width, level.height, level.glossiness, level.footprint.x0,
+              level.footprint.y0, level.footprint.x1, level.footprint.y1, e.x, e.y, e.z, level.bytes());
+  std::printf("stack: %zu levels, %zu bytes; all %zu stacks: %zu bytes\n", stack.levels.size(), stack.bytes(),
+              lighting->pems.stacks.size(), lighting->pems.bytes());
+  return 0;
+}
+
 }  // namespace
 
 int probe_command(const Args& args) {
@@ -176,6 +278,7 @@ int probe_command(const Args& args) {
   }
   const Args rest(args.begin() + 1, args.end());
   if (args[0] == "info") return probe_info(rest);
+  if (args[0] == "pem") return probe_pem(rest);
   std::fprintf(stderr, "pemrender: unknown probe command '%s'\n%s", args[0].c_str(), kProbeHelp);
   return 64;
 }

@@ -4,6 +4,7 @@
 // (bilinear between texel centres) exactly as spec/conventions.md says.
 layout(local_size_x = 8, local_size_y = 8) in;
 #include "equirect.glsl"
+#include "camera.glsl"
 
 layout(std430, binding = 0) readonly buffer Probe { float probe[]; };
 layout(std430, binding = 1) writeonly buffer Frame { vec4 frame[]; };
@@ -23,10 +24,7 @@ vec3 texel(uint x, uint y) {
 void main() {
   uvec2 pixel = gl_GlobalInvocationID.xy;
   if (pixel.x >= params.size.x || pixel.y >= params.size.y) return;
-  vec2 ndc = vec2(2.0 * (float(pixel.x) + 0.5) / float(params.size.x) - 1.0,
-                  1.0 - 2.0 * (float(pixel.y) + 0.5) / float(params.size.y));
-  vec3 dir = normalize(params.forward.xyz + ndc.x * params.right.w * params.right.xyz +
-                       ndc.y * params.up.w * params.up.xyz);
+  vec3 dir = camera_ray(pixel, params.size.xy, params.right, params.up, params.forward.xyz);
   vec2 uv = direction_to_uv(world_to_probe(dir, params.rotation.xy));
   Bilinear b = bilinear_taps(uv, params.size.z, params.size.w);
   vec3 top = mix(texel(b.x.x, b.y.x), texel(b.x.y, b.y.x), b.t.x);

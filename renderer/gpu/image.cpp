@@ -137,17 +137,25 @@ Status DeviceImage::upload(std::span<const std::byte> texels) {
   });
 }
 
+void DeviceImage::record_copy_to(VkCommandBuffer cmd, VkBuffer buffer) const {
+  VkBufferImageCopy region{};
+  region.imageSubresource = {aspect_of(format_), 0, 0, 1};
+  region.imageExtent = {width_, height_, 1};
+  transition(cmd, image_, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, aspect_of(format_));
+  vkCmdCopyImageToBuffer(cmd, image_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buffer, 1, &region);
+  transition(cmd, image_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL, aspect_of(format_));
+  VkMemoryBarrier copied{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  copied.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+  copied.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_HOST_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT;
+  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_HOST_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                       0, 1, &copied, 0, nullptr, 0, nullptr);
+}
+
 Status DeviceImage::download(std::span<std::byte> texels) const {
   if (texels.size() != byte_size()) return make_error(ErrorCode::Internal, "image download of the wrong size");
   PEM_TRY(staging, Buffer::create(*ctx_, byte_size(), VK_BUFFER_USAGE_TRANSFER_DST_BIT));
-  PEM_CHECK(ctx_->submit_and_wait([&](VkCommandBuffer cmd) {
-    VkBufferImageCopy region{};
-    region.imageSubresource = {aspect_of(format_), 0, 0, 1};
-    region.imageExtent = {width_, height_, 1};
-    transition(cmd, image_, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, aspect_of(format_));
-    vkCmdCopyImageToBuffer(cmd, image_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging.handle(), 1, &region);
-    transition(cmd, image_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL, aspect_of(format_));
-  }));
+  PEM_CHECK(ctx_->submit_and_wait([&](VkCommandBuffer cmd) { record_copy_to(cmd, staging.handle()); }));
   return staging.download(texels);
 }
 

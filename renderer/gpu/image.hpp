@@ -33,6 +33,8 @@ class DeviceImage {
   // Tightly packed rows, row 0 first; sizes must match byte_size().
   Status upload(std::span<const std::byte> texels);
   Status download(std::span<std::byte> texels) const;
+  // Records a copy of every texel into `buffer` (tightly packed rows) for compute passes.
+  void record_copy_to(VkCommandBuffer cmd, VkBuffer buffer) const;
 
  private:
   void reset();

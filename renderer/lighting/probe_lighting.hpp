@@ -1,0 +1,64 @@
+#pragma once
+// What a render needs from a probe: its median-cut lights and their PEM stacks, built
+// once per probe content and parameters and kept in a cache (memory, optionally disk).
+//
+// The key is the hash of the decoded pixels (so the same image in .hdr and float .exr
+// shares an entry) plus every build parameter and the format version. Probe rotation is
+// not in the key: it is applied to lookup directions, so a turned probe reuses its stacks.
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "cache/content_hash.hpp"
+#include "cache/lru_cache.hpp"
+#include "core/expected.hpp"
+#include "gpu/context.hpp"
+#include "image/image.hpp"
+#include "pem/pem_stack.hpp"
+#include "probe/median_cut.hpp"
+
+namespace pem {
+
+inline constexpr uint32_t kLightingFormatVersion = 1;
+
+struct ProbeLightingParams {
+  uint32_t lights = 16;
+  SplitMethod split = SplitMethod::MedianEnergy;
+  PemBuildParams pem;
+};
+
+struct ProbeLighting {
+  LightSet lights;
+  PemSet pems;
+  size_t bytes() const;
+};
+
+ContentHash hash_probe_pixels(const Image& probe);
+std::string lighting_cache_key(const ContentHash& probe, const ProbeLightingParams& params);
+
+Expected<ProbeLighting> build_probe_lighting(gpu::Context& ctx, const Image& probe, const ProbeLightingParams& params);
+
+// Binary form for the disk cache; decode checks every length against the bytes it has.
+std::vector<std::byte> encode_lighting(const ProbeLighting& lighting);
+Expected<std::shared_ptr<const ProbeLighting>> decode_lighting(std::span<const std::byte> bytes);
+
+class LightingCache {
+ public:
+  // `disk_dir` empty: memory only.
+  static Expected<std::unique_ptr<LightingCache>> create(size_t byte_budget,
+                                                         const std::optional<std::filesystem::path>& disk_dir);
+  Expected<std::shared_ptr<const ProbeLighting>> get(gpu::Context& ctx, const Image& probe,
+                                                     const ProbeLightingParams& params);
+  CacheStats stats() const { return cache_.stats(); }
+
+ private:
+  LightingCache(size_t byte_budget, std::optional<DiskTier<ProbeLighting>> disk)
+      : cache_(byte_budget, std::move(disk)) {}
+  LruCache<ProbeLighting> cache_;
+};
+
+}  // namespace pem

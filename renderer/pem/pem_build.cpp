@@ -1,0 +1,474 @@
+#include "pem/pem_build.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <deque>
+#include <numbers>
+#include <span>
+#include <string>
+
+#include "gpu/buffer.hpp"
+#include "gpu/compute_kernel.hpp"
+#include "probe/equirect.hpp"
+#include "shaders/pem_downsample.comp.h"
+#include "shaders/pem_exact.comp.h"
+#include "shaders/pem_filter.comp.h"
+#include "shaders/pem_level0.comp.h"
+
+namespace pem {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr uint32_t kGroupSize = 64;
+constexpr uint32_t kMaxGroupsPerDispatch = 65535;
+// Exact filter: inner-loop iterations (estimated) per submission, so that no submission
+// runs for long on a slow device (lavapipe: about 1e8 per second on 2 cores).
+constexpr double kExactEvaluationsPerSubmit = 4e8;
+
+// Mirrors PemJob of shaders/pem_common.glsl.
+struct Job {
+  uint32_t out_offset, out_x0, out_y0, out_w, out_h;
+  uint32_t in_offset, in_x0, in_y0, in_w, in_h;
+  uint32_t in_stride, group_start;
+};
+static_assert(sizeof(Job) == 12 * sizeof(uint32_t));
+
+struct Level0Push {
+  uint32_t probe_w, probe_h, channels, factor, base_w, group_base;
+};
+struct DownsamplePush {
+  uint32_t in_w, in_h, group_base;
+};
+struct FilterPush {
+  uint32_t width, height;
+  uint32_t row_base, shift_base, offset_base;
+  uint32_t frac_base, pre_base, post_base;
+  uint32_t group_base;
+};
+struct ExactPush {
+  uint32_t src_w, src_h, src_channels, out_w, out_h, group_base;
+  float exponent, epsilon, cos_reach, reach;
+};
+
+// A stored footprint: where it lives (in floats) in its buffer.
+struct Placed {
+  TexelRect fp;
+  uint32_t offset = 0;
+  bool valid = false;
+};
+
+uint32_t place(Placed& p, const TexelRect& fp, uint64_t& cursor) {
+  p.fp = fp;
+  p.offset = uint32_t(cursor);
+  p.valid = true;
+  cursor += fp.texels() * 3;
+  return p.offset;
+}
+
+// One dispatch over all stacks: its jobs, the group -> job table, and the buffers for them.
+struct Pass {
+  std::vector<Job> jobs;
+  std::vector<uint32_t> group_job;
+  std::vector<double> group_cost;  // estimated inner-loop work per group (exact passes)
+  gpu::Buffer job_buffer, group_buffer, norm_buffer;
+
+  // `texels_per_group`: 64 for the fast kernels, 1 for the exact one (a workgroup a texel).
+  void add(Job job, double cost_per_texel = 0.0, uint32_t texels_per_group = kGroupSize) {
+    job.group_start = uint32_t(group_job.size());
+    const uint32_t texels = job.out_w * job.out_h;
+    const uint32_t groups = (texels + texels_per_group - 1) / texels_per_group;
+    const auto index = uint32_t(jobs.size());
+    jobs.push_back(job);
+    for (uint32_t g = 0; g < groups; ++g) {
+      group_job.push_back(index);
+      group_cost.push_back(cost_per_texel * texels_per_group);
+    }
+  }
+  uint32_t groups() const { return uint32_t(group_job.size()); }
+  Status upload(gpu::Context& ctx) {
+    if (jobs.empty()) return ok_status();
+    PEM_TRY(jb, gpu::Buffer::create(ctx, jobs.size() * sizeof(Job)));
+    PEM_TRY(gb, gpu::Buffer::create(ctx, group_job.size() * sizeof(uint32_t)));
+    PEM_CHECK(jb.upload(std::span<const Job>(jobs)));
+    PEM_CHECK(gb.upload(std::span<const uint32_t>(group_job)));
+    job_buffer = std::move(jb);
+    group_buffer = std::move(gb);
+    return ok_status();
+  }
+};
+
+Job make_job(const Placed& out, uint32_t in_offset, const TexelRect& in, uint32_t in_stride) {
+  Job j{};
+  j.out_offset = out.offset;
+  j.out_x0 = out.fp.x0, j.out_y0 = out.fp.y0, j.out_w = out.fp.width(), j.out_h = out.fp.height();
+  j.in_offset = in_offset;
+  j.in_x0 = in.x0, j.in_y0 = in.y0, j.in_w = in.width(), j.in_h = in.height();
+  j.in_stride = in_stride;
+  return j;
+}
+
+// Float tables of a source grid for the exact kernel.
+std::vector<float> source_table(uint32_t width, uint32_t height) {
+  std::vector<float> t;
+  t.reserve(3 * size_t(height) + 2 * size_t(width));
+  for (uint32_t y = 0; y < height; ++y) t.push_back(float(std::cos(row_theta(y, height))));
+  for (uint32_t y = 0; y < height; ++y) t.push_back(float(std::sin(row_theta(y, height))));
+  for (uint32_t y = 0; y < height; ++y) t.push_back(float(texel_solid_angle(y, width, height)));
+  for (uint32_t x = 0; x < width; ++x) t.push_back(float(std::cos(2.0 * kPi * ((x + 0.5) / width - 0.5))));
+  for (uint32_t x = 0; x < width; ++x) t.push_back(float(std::sin(2.0 * kPi * ((x + 0.5) / width - 0.5))));
+  return t;
+}
+
+// Filter tables of one fast level, appended to the shared int / float tables.
+struct TableRef {
+  uint32_t row_base = 0, shift_base = 0, offset_base = 0, frac_base = 0, pre_base = 0, post_base = 0;
+};
+TableRef append_tables(const PemFastTables& t, std::vector<int32_t>& itab, std::vector<float>& ftab) {
+  TableRef ref;
+  ref.row_base = uint32_t(itab.size());
+  for (uint32_t v : t.tap_row) itab.push_back(int32_t(v));
+  ref.shift_base = uint32_t(itab.size());
+  for (uint32_t v : t.tap_shift) itab.push_back(int32_t(v));
+  ref.offset_base = uint32_t(itab.size());
+  itab.insert(itab.end(), t.tap_offset.begin(), t.tap_offset.end());
+  ref.frac_base = uint32_t(ftab.size());
+  for (double v : t.tap_frac) ftab.push_back(float(v));
+  ref.pre_base = uint32_t(ftab.size());
+  for (double v : t.pre) ftab.push_back(float(v));
+  ref.post_base = uint32_t(ftab.size());
+  for (double v : t.post) ftab.push_back(float(v));
+  return ref;
+}
+
+// Estimated inner-loop iterations of the exact kernel for one output texel: the region's
+// texels, or those of a cap of the lobe's reach (twice its area: the walk is per row).
+double exact_cost_per_texel(const TexelRect& src, uint32_t src_w, uint32_t src_h, double reach) {
+  const double cap = std::min(1.0, (1.0 - std::cos(reach)) / 2.0 * 2.0) * double(src_w) * src_h;
+  return std::min(double(src.texels()), cap);
+}
+
+template <class T>
+Expected<gpu::Buffer> make_buffer(gpu::Context& ctx, const std::vector<T>& data, size_t& total) {
+  const size_t bytes = std::max<size_t>(data.size() * sizeof(T), 16);
+  PEM_TRY(b, gpu::Buffer::create(ctx, bytes));
+  if (!data.empty()) PEM_CHECK(b.upload(std::span<const T>(data)));
+  total += bytes;
+  return b;
+}
+
+Expected<gpu::Buffer> make_storage(gpu::Context& ctx, uint64_t floats, size_t& total) {
+  const size_t bytes = std::max<size_t>(size_t(floats) * sizeof(float), 16);
+  total += bytes;
+  return gpu::Buffer::create(ctx, bytes);
+}
+
+// A recorded dispatch: which kernel, bindings, push constants, group range.
+struct Dispatch {
+  const gpu::ComputeKernel* kernel = nullptr;
+  std::vector<const gpu::Buffer*> buffers;
+  std::vector<std::byte> push;
+  uint32_t group_base = 0, groups = 0;
+  size_t push_group_base_offset = 0;  // where group_base sits in `push`
+};
+
+template <class P>
+Dispatch make_dispatch(const gpu::ComputeKernel& kernel, std::vector<const gpu::Buffer*> buffers, const P& push,
+                       size_t group_base_offset) {
+  Dispatch d;
+  d.kernel = &kernel;
+  d.buffers = std::move(buffers);
+  const auto bytes = gpu::push_bytes(push);
+  d.push.assign(bytes.begin(), bytes.end());
+  d.push_group_base_offset = group_base_offset;
+  return d;
+}
+
+// Splits a pass's groups into dispatches of at most kMaxGroupsPerDispatch groups, and
+// starts a new submission whenever the estimated cost would pass `budget`.
+void schedule(const Dispatch& proto, const Pass& pass, double budget, std::vector<std::vector<Dispatch>>& submits,
+              double& pending_cost, uint64_t& evaluations) {
+  uint32_t g = 0;
+  while (g < pass.groups()) {
+    uint32_t end = g;
+    double cost = 0.0;
+    while (end < pass.groups() && end - g < kMaxGroupsPerDispatch) {
+      const double c = pass.group_cost[end];
+      if (end > g && budget > 0.0 && pending_cost + cost + c > budget) break;
+      cost += c;
+      ++end;
+    }
+    if (budget > 0.0 && pending_cost > 0.0 && pending_cost + cost > budget) {
+      submits.emplace_back();
+      pending_cost = 0.0;
+    }
+    Dispatch d = proto;
+    d.group_base = g;
+    d.groups = end - g;
+    std::memcpy(d.push.data() + d.push_group_base_offset, &d.group_base, sizeof(uint32_t));
+    submits.back().push_back(std::move(d));
+    pending_cost += cost;
+    evaluations += uint64_t(cost);
+    g = end;
+  }
+}
+
+}  // namespace
+
+Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const std::vector<Light>& lights,
+                                   const PemBuildParams& requested, PemBuildStats* stats) {
+  const auto t_start = std::chrono::steady_clock::now();
+  PEM_CHECK(validate_pem_inputs(probe, lights, requested));
+  const PemBuildParams params = pem_effective_params(probe, requested);
+  PEM_TRY(layout, pem_layout(params.base_width));
+  const std::vector<bool> needed = pem_needed_levels(layout, params.min_glossiness, params.max_glossiness);
+  const size_t n_levels = layout.levels.size();
+  const size_t lambert = n_levels - 1;
+  const uint32_t factor = probe.width / params.base_width;
+  const uint32_t base_w = params.base_width, base_h = base_w / 2;
+  const bool fast = params.filter == PemFilter::Fast;
+  const size_t n_stacks = lights.size();
+
+  // Which levels run: exact computes the needed ones; fast runs the pyramid down to the
+  // deepest needed pyramid level. Level 0 always (it is the fast chain's and the fast
+  // Lambert's source).
+  size_t deepest_pyramid = 0;
+  for (size_t k = 1; k < lambert; ++k)
+    if (needed[k]) deepest_pyramid = k;
+  std::vector<bool> computed(n_levels, false);
+  computed[0] = true;
+  for (size_t k = 1; k < n_levels; ++k) computed[k] = fast ? (k <= deepest_pyramid || (k == lambert && needed[k])) : needed[k];
+
+  std::vector<PemFastTables> tables(n_levels);
+  if (fast)
+    for (size_t k = 1; k <= deepest_pyramid; ++k) tables[k] = pem_fast_tables(layout.levels[k]);
+  const PemFastTables prefilter_tables = pem_fast_tables(pem_prefilter_spec(base_w));
+
+  // Plan every footprint and its place: `levels` holds all computed levels, `pre` the
+  // prefiltered level 0s, `down` the downsampled input of one level at a time.
+  std::vector<std::vector<Placed>> placed(n_stacks, std::vector<Placed>(n_levels));
+  std::vector<Placed> pre_placed(n_stacks);
+  std::vector<std::vector<Placed>> down_placed(n_levels, std::vector<Placed>(n_stacks));
+  uint64_t levels_floats = 0, pre_floats = 0, down_floats = 0;
+  for (size_t i = 0; i < n_stacks; ++i) {
+    const TexelRect fp0 = pem_level0_footprint(lights[i].rect, factor);
+    place(placed[i][0], fp0, levels_floats);
+    if (fast) {
+      TexelRect prev = fp0;
+      for (size_t k = 1; k <= deepest_pyramid; ++k) {
+        const PemLevelSpec& spec = layout.levels[k];
+        TexelRect in = prev;
+        if (spec.prefilter) {
+          in = pem_filter_footprint(prefilter_tables, in);
+          place(pre_placed[i], in, pre_floats);
+        }
+        if (spec.downsample) in = pem_downsample_footprint(in, layout.levels[k - 1].width);
+        prev = pem_filter_footprint(tables[k], in);
+        place(placed[i][k], prev, levels_floats);
+      }
+      if (computed[lambert]) {
+        const PemLevelSpec& spec = layout.levels[lambert];
+        place(placed[i][lambert],
+              pem_exact_footprint(fp0, base_w, base_h, pem_lobe(1.0).reach, spec.width, spec.height), levels_floats);
+      }
+    } else {
+      for (size_t k = 1; k < n_levels; ++k) {
+        if (!computed[k]) continue;
+        const PemLevelSpec& spec = layout.levels[k];
+        place(placed[i][k],
+              pem_exact_footprint(lights[i].rect, probe.width, probe.height, pem_lobe(spec.exponent).reach,
+                                  spec.width, spec.height),
+              levels_floats);
+      }
+    }
+  }
+  // The downsampled inputs, one level at a time, share one buffer.
+  if (fast)
+    for (size_t k = 1; k <= deepest_pyramid; ++k) {
+      if (!layout.levels[k].downsample) continue;
+      uint64_t cursor = 0;
+      for (size_t i = 0; i < n_stacks; ++i) {
+        const TexelRect in = layout.levels[k].prefilter ? pre_placed[i].fp : placed[i][k - 1].fp;
+        place(down_placed[k][i], pem_downsample_footprint(in, layout.levels[k - 1].width), cursor);
+      }
+      down_floats = std::max(down_floats, cursor);
+    }
+
+  // Device buffers.
+  size_t device_bytes = 0;
+  PEM_TRY(probe_buffer, make_buffer(ctx, probe.pixels, device_bytes));
+  PEM_TRY(levels_buffer, make_storage(ctx, levels_floats, device_bytes));
+  PEM_TRY(pre_buffer, make_storage(ctx, pre_floats, device_bytes));
+  PEM_TRY(down_buffer, make_storage(ctx, down_floats, device_bytes));
+  std::vector<int32_t> itab;
+  std::vector<float> ftab;
+  std::vector<TableRef> table_refs(n_levels);
+  TableRef prefilter_ref;
+  if (fast) {
+    prefilter_ref = append_tables(prefilter_tables, itab, ftab);
+    for (size_t k = 1; k <= deepest_pyramid; ++k) table_refs[k] = append_tables(tables[k], itab, ftab);
+  }
+  PEM_TRY(itab_buffer, make_buffer(ctx, itab, device_bytes));
+  PEM_TRY(ftab_buffer, make_buffer(ctx, ftab, device_bytes));
+  PEM_TRY(probe_tab_buffer, make_buffer(ctx, fast ? std::vector<float>{} : source_table(probe.width, probe.height),
+                                        device_bytes));
+  PEM_TRY(base_tab_buffer, make_buffer(ctx, fast ? source_table(base_w, base_h) : std::vector<float>{}, device_bytes));
+
+  PEM_TRY(level0_kernel, gpu::ComputeKernel::create(ctx, pem_level0_comp, 4, sizeof(Level0Push)));
+  PEM_TRY(downsample_kernel, gpu::ComputeKernel::create(ctx, pem_downsample_comp, 4, sizeof(DownsamplePush)));
+  PEM_TRY(filter_kernel, gpu::ComputeKernel::create(ctx, pem_filter_comp, 6, sizeof(FilterPush)));
+  PEM_TRY(exact_kernel, gpu::ComputeKernel::create(ctx, pem_exact_comp, 6, sizeof(ExactPush)));
+
+  // Passes, in order, with their dispatches.
+  std::deque<Pass> passes;  // stable addresses: dispatches point at their buffers
+  std::vector<std::vector<Dispatch>> submits(1);
+  double pending = 0.0;
+  uint64_t evaluations = 0;
+
+  {  // Level 0.
+    Pass& pass = passes.emplace_back();
+    for (size_t i = 0; i < n_stacks; ++i) pass.add(make_job(placed[i][0], 0, lights[i].rect, 0));
+    PEM_CHECK(pass.upload(ctx));
+    const Level0Push push{probe.width, probe.height, probe.channels, factor, base_w, 0};
+    schedule(make_dispatch(level0_kernel, {&probe_buffer, &levels_buffer, &pass.job_buffer, &pass.group_buffer}, push,
+                           offsetof(Level0Push, group_base)),
+             pass, 0.0, submits, pending, evaluations);
+  }
+  const auto filter_dispatch = [&](Pass& pass, const gpu::Buffer& in, const gpu::Buffer& out, const PemFastTables& t,
+                                   const TableRef& ref) -> Status {
+    PEM_CHECK(pass.upload(ctx));
+    const FilterPush push{t.width, t.height, ref.row_base, ref.shift_base, ref.offset_base,
+                          ref.frac_base, ref.pre_base, ref.post_base, 0};
+    schedule(make_dispatch(filter_kernel, {&in, &out, &pass.job_buffer, &pass.group_buffer, &itab_buffer, &ftab_buffer},
+                           push, offsetof(FilterPush, group_base)),
+             pass, 0.0, submits, pending, evaluations);
+    return ok_status();
+  };
+  const auto exact_dispatch = [&](Pass& pass, const gpu::Buffer& src, const gpu::Buffer& tab, uint32_t src_w,
+                                  uint32_t src_h, uint32_t channels, const PemLevelSpec& spec, double exponent) -> Status {
+    PEM_CHECK(pass.upload(ctx));
+    const PemLobe lobe = pem_lobe(exponent);
+    std::vector<float> norms;
+    for (double z : pem_exact_row_norms(lobe, src_w, src_h, spec.width, spec.height)) norms.push_back(float(z));
+    PEM_TRY(norm_buffer, make_buffer(ctx, norms, device_bytes));
+    pass.norm_buffer = std::move(norm_buffer);
+    const ExactPush push{src_w, src_h, channels, spec.width, spec.height, 0, float(lobe.exponent), float(lobe.epsilon),
+                         float(lobe.cos_reach), float(lobe.reach)};
+    schedule(make_dispatch(exact_kernel,
+                           {&src, &levels_buffer, &pass.job_buffer, &pass.group_buffer, &tab, &pass.norm_buffer}, push,
+                           offsetof(ExactPush, group_base)),
+             pass, kExactEvaluationsPerSubmit, submits, pending, evaluations);
+    return ok_status();
+  };
+
+  if (fast) {
+    for (size_t k = 1; k <= deepest_pyramid; ++k) {
+      const PemLevelSpec& spec = layout.levels[k];
+      const PemLevelSpec& above = layout.levels[k - 1];
+      // Where this level's filter reads from: the level above, its prefiltered copy, or
+      // the downsampled copy.
+      const gpu::Buffer* in_buffer = &levels_buffer;
+      std::vector<Placed> in_placed(n_stacks);
+      for (size_t i = 0; i < n_stacks; ++i) in_placed[i] = placed[i][k - 1];
+      if (spec.prefilter) {
+        Pass& pass = passes.emplace_back();
+        for (size_t i = 0; i < n_stacks; ++i)
+          pass.add(make_job(pre_placed[i], in_placed[i].offset, in_placed[i].fp, 0));
+        PEM_CHECK(filter_dispatch(pass, levels_buffer, pre_buffer, prefilter_tables, prefilter_ref));
+        in_buffer = &pre_buffer;
+        in_placed = pre_placed;
+      }
+      if (spec.downsample) {
+        Pass& pass = passes.emplace_back();
+        for (size_t i = 0; i < n_stacks; ++i)
+          pass.add(make_job(down_placed[k][i], in_placed[i].offset, in_placed[i].fp, 0));
+        PEM_CHECK(pass.upload(ctx));
+        const DownsamplePush push{above.width, above.height, 0};
+        schedule(make_dispatch(downsample_kernel, {in_buffer, &down_buffer, &pass.job_buffer, &pass.group_buffer}, push,
+                               offsetof(DownsamplePush, group_base)),
+                 pass, 0.0, submits, pending, evaluations);
+        in_buffer = &down_buffer;
+        in_placed = down_placed[k];
+      }
+      Pass& pass = passes.emplace_back();
+      for (size_t i = 0; i < n_stacks; ++i) pass.add(make_job(placed[i][k], in_placed[i].offset, in_placed[i].fp, 0));
+      PEM_CHECK(filter_dispatch(pass, *in_buffer, levels_buffer, tables[k], table_refs[k]));
+    }
+    if (computed[lambert]) {
+      const PemLevelSpec& spec = layout.levels[lambert];
+      const double reach = pem_lobe(1.0).reach;
+      Pass& pass = passes.emplace_back();
+      for (size_t i = 0; i < n_stacks; ++i) {
+        const Placed& src = placed[i][0];
+        pass.add(make_job(placed[i][lambert], src.offset, src.fp, src.fp.width()),
+                 exact_cost_per_texel(src.fp, base_w, base_h, reach), 1);
+      }
+      PEM_CHECK(exact_dispatch(pass, levels_buffer, base_tab_buffer, base_w, base_h, 3, spec, 1.0));
+    }
+  } else {
+    for (size_t k = 1; k < n_levels; ++k) {
+      if (!computed[k]) continue;
+      const PemLevelSpec& spec = layout.levels[k];
+      const double reach = pem_lobe(spec.exponent).reach;
+      Pass& pass = passes.emplace_back();
+      for (size_t i = 0; i < n_stacks; ++i) {
+        const TexelRect& r = lights[i].rect;
+        pass.add(make_job(placed[i][k], (r.y0 * probe.width + r.x0) * probe.channels, r, probe.width),
+                 exact_cost_per_texel(r, probe.width, probe.height, reach), 1);
+      }
+      PEM_CHECK(exact_dispatch(pass, probe_buffer, probe_tab_buffer, probe.width, probe.height, probe.channels, spec,
+                               spec.exponent));
+    }
+  }
+
+  // Submit.
+  const auto t_gpu = std::chrono::steady_clock::now();
+  uint32_t submissions = 0;
+  for (const auto& batch : submits) {
+    if (batch.empty()) continue;
+    PEM_TRY(arena, gpu::DescriptorArena::create(ctx, uint32_t(batch.size()), uint32_t(batch.size()) * 6));
+    Status recorded = ok_status();
+    PEM_CHECK(ctx.submit_and_wait([&](VkCommandBuffer cmd) {
+      for (const Dispatch& d : batch) {
+        if (!recorded.ok()) return;
+        recorded = d.kernel->record(cmd, arena, d.buffers, d.push, d.groups);
+      }
+    }));
+    PEM_CHECK(recorded);
+    ++submissions;
+  }
+  const double gpu_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_gpu).count();
+
+  // Read back the levels that were asked for.
+  PEM_TRY(all, levels_buffer.download_as<float>(size_t(levels_floats)));
+  PemSet set;
+  set.params = params;
+  set.stacks.resize(n_stacks);
+  for (size_t i = 0; i < n_stacks; ++i) {
+    PemStack& stack = set.stacks[i];
+    stack.levels.resize(n_levels);
+    for (size_t k = 0; k < n_levels; ++k) {
+      PemLevel& level = stack.levels[k];
+      level.width = layout.levels[k].width;
+      level.height = layout.levels[k].height;
+      level.glossiness = layout.levels[k].glossiness;
+      if (!needed[k] || !placed[i][k].valid) continue;
+      level.footprint = placed[i][k].fp;
+      const auto first = all.begin() + placed[i][k].offset;
+      level.rgb.assign(first, first + ptrdiff_t(level.footprint.texels() * 3));
+    }
+  }
+  if (stats) {
+    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    stats->gpu_seconds = gpu_seconds;
+    stats->lobe_evaluations = evaluations;
+    stats->submissions = submissions;
+    stats->device_bytes = device_bytes;
+  }
+  return set;
+}
+
+}  // namespace pem

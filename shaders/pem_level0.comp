@@ -1,0 +1,46 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// PEM level 0: each region's texels box-downsampled from the probe by an integer factor,
+// solid-angle weighted: the energy of the part of the base texel inside the region over the
+// solid angle of the whole base texel.
+layout(local_size_x = 64) in;
+#include "equirect.glsl"
+#include "pem_common.glsl"
+
+layout(std430, binding = 0) readonly buffer Probe { float probe[]; };
+layout(std430, binding = 1) writeonly buffer Out { float outv[]; };
+layout(std430, binding = 2) readonly buffer Jobs { PemJob jobs[]; };
+layout(std430, binding = 3) readonly buffer GroupJob { uint group_job[]; };
+layout(push_constant) uniform Params {
+  uint probe_w, probe_h, channels, factor, base_w, group_base;
+} p;
+
+void main() {
+  uint group = p.group_base + gl_WorkGroupID.x;
+  PemJob job = jobs[group_job[group]];
+  uint idx = (group - job.group_start) * 64u + gl_LocalInvocationID.x;
+  if (idx >= job.out_w * job.out_h) return;
+  uint bx = (job.out_x0 + idx % job.out_w) % p.base_w;
+  uint by = job.out_y0 + idx / job.out_w;
+  // The region: in_x0, in_y0, in_w, in_h in probe texels.
+  uint rx0 = job.in_x0, rx1 = job.in_x0 + job.in_w, ry0 = job.in_y0, ry1 = job.in_y0 + job.in_h;
+  vec3 sum = vec3(0.0);
+  float omega_total = 0.0;
+  for (uint py = by * p.factor; py < (by + 1u) * p.factor; ++py) {
+    float omega = texel_solid_angle(py, p.probe_w, p.probe_h);
+    omega_total += omega * float(p.factor);
+    if (py < ry0 || py >= ry1) continue;
+    vec3 row = vec3(0.0);
+    uint xa = max(bx * p.factor, rx0), xb = min((bx + 1u) * p.factor, rx1);
+    for (uint px = xa; px < xb; ++px) {
+      uint i = (py * p.probe_w + px) * p.channels;
+      row += vec3(probe[i], probe[i + 1u], probe[i + 2u]);
+    }
+    sum += row * omega;
+  }
+  vec3 v = sum / omega_total;
+  uint o = job.out_offset + idx * 3u;
+  outv[o] = v.r;
+  outv[o + 1u] = v.g;
+  outv[o + 2u] = v.b;
+}
