@@ -49,15 +49,32 @@ TEST_F(GpuTest, TransparentBackgroundGivesZeroRadianceAndZeroAlpha) {
   request.background = pem::api::BackgroundMode::Transparent;
   auto result = pem::api::render(gpu(), request);
   ASSERT_TRUE(result.ok());
-  for (float v : result->frame.pixels) ASSERT_EQ(v, 0.0f);
+  for (uint32_t y = 0; y < result->frame.height; ++y)
+    for (uint32_t x = 0; x < result->frame.width; ++x) {
+      const float* p = result->frame.at(x, y);
+      if (p[3] == 0.0f) {
+        ASSERT_TRUE(p[0] == 0.0f && p[1] == 0.0f && p[2] == 0.0f) << x << "," << y;
+      }
+    }
 }
 
-TEST_F(GpuTest, SceneFilesAreRefusedAsUnsupportedForNow) {
+TEST_F(GpuTest, MissingSceneFileIsNotFoundNamingThePath) {
   auto request = small_default();
   request.scene = "/nonexistent/model.gltf";
   auto result = pem::api::render(gpu(), request);
   ASSERT_FALSE(result.ok());
-  EXPECT_EQ(result.error().code, pem::ErrorCode::Unsupported);
+  EXPECT_EQ(result.error().code, pem::ErrorCode::NotFound);
+  EXPECT_NE(result.error().message.find("/nonexistent/model.gltf"), std::string::npos) << result.error().message;
+}
+
+TEST_F(GpuTest, DefaultSceneCoversPartOfTheFrameAndLeavesSkyAbove) {
+  auto result = pem::api::render(gpu(), small_default());
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  size_t covered = 0;
+  for (uint32_t y = 0; y < result->frame.height; ++y)
+    for (uint32_t x = 0; x < result->frame.width; ++x) covered += result->frame.at(x, y)[3] > 0.5f;
+  EXPECT_GT(covered, result->frame.width * result->frame.height / 4);
+  EXPECT_EQ(result->frame.at(32, 0)[3], 0.0f);  // the top row sees the sky
 }
 
 TEST_F(GpuTest, MissingProbeFileIsNotFoundNamingThePath) {
