@@ -13,6 +13,7 @@ using Args = std::vector<std::string>;
 int render_command(const Args& args);
 int devices_command(const Args& args);
 int probe_command(const Args& args);
+int diff_command(const Args& args);
 
 // Prints "pemrender: <message>" to stderr and returns the error's exit code.
 int fail(const Error& error);

@@ -22,6 +22,7 @@ void usage(std::FILE* out) {
       "commands:\n"
       "  render    render a request to PNG and/or EXR (pemrender render --help)\n"
       "  probe     inspect a probe: statistics and median-cut lights (pemrender probe --help)\n"
+      "  diff      relative RMSE of a render against a reference image, over covered pixels\n"
       "  devices   show the Vulkan device that would be chosen\n"
       "\n"
       "environment: PEM_DEVICE=<name substring> picks a device, PEM_VALIDATION=1 enables\n"
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
   if (command == "render") return pem::cli::render_command(args);
   if (command == "devices") return pem::cli::devices_command(args);
   if (command == "probe") return pem::cli::probe_command(args);
+  if (command == "diff") return pem::cli::diff_command(args);
   if (command == "--help" || command == "-h" || command == "help") {
     usage(stdout);
     return 0;
