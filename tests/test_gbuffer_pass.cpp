@@ -130,3 +130,57 @@ TEST(GpuMesh, EmptySceneIsRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+// A square facing the camera with UV (0, 0) at its top-left corner and a 2 x 2 texture:
+// red, green on the top row; blue, grey (sRGB 128) on the bottom row.
+pem::Scene textured_square(pem::Sampler::Filter filter) {
+  pem::Scene s;
+  s.positions = {{-1, 1, 0}, {1, 1, 0}, {1, -1, 0}, {-1, -1, 0}};
+  s.normals.assign(4, {0, 0, 1});
+  s.colors.assign(4, glm::vec4(1));
+  s.uv0 = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  s.uv1 = s.uv0;
+  s.tangents.assign(4, glm::vec4(0));
+  s.indices = {0, 3, 2, 0, 2, 1};
+  pem::Texture t;
+  t.width = t.height = 2;
+  t.rgba8 = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 128, 128, 128, 255};
+  t.srgb = true;
+  t.sampler.mag_filter = t.sampler.min_filter = filter;
+  s.textures.push_back(t);
+  s.materials.resize(1);
+  s.materials[0].base_color_texture.texture = 0;
+  s.primitives = {{0, 6, 0}};
+  s.bounds = pem::triangle_bounds(s);
+  return s;
+}
+
+TEST_F(GpuTest, BaseColourTextureIsSampledWithUvOriginAtTheTopLeftAndSrgbDecoded) {
+  const auto r = render(gpu(), textured_square(pem::Sampler::Filter::Nearest), {{0, 0, 2}, {0, 0, 0}, {0, 1, 0}, 90},
+                        32, 32);
+  const auto albedo = [&](uint32_t x, uint32_t y) { return glm::vec3(r.albedo.rgb(x, y)); };
+  EXPECT_EQ(albedo(10, 10), glm::vec3(1, 0, 0));  // top-left
+  EXPECT_EQ(albedo(21, 10), glm::vec3(0, 1, 0));  // top-right
+  EXPECT_EQ(albedo(10, 21), glm::vec3(0, 0, 1));  // bottom-left
+  EXPECT_NEAR(albedo(21, 21).x, 0.21586050011389926, 1e-5);
+}
+
+TEST_F(GpuTest, LinearTextureFilteringBlendsBetweenTexelCentres) {
+  const auto r = render(gpu(), textured_square(pem::Sampler::Filter::Linear), {{0, 0, 2}, {0, 0, 0}, {0, 1, 0}, 90},
+                        32, 32);
+  // Half way across, near the top texel row's centres, red and green mix about evenly.
+  const glm::vec3 mid = r.albedo.rgb(16, 12);
+  EXPECT_GT(mid.x, 0.3f);
+  EXPECT_GT(mid.y, 0.3f);
+}
+
+TEST_F(GpuTest, TextureTransformOffsetShiftsTheLookup) {
+  auto scene = textured_square(pem::Sampler::Filter::Nearest);
+  scene.materials[0].base_color_texture.uv_transform[2] = glm::vec3(0.5f, 0.0f, 1.0f);  // offset u by half
+  const auto r = render(gpu(), scene, {{0, 0, 2}, {0, 0, 0}, {0, 1, 0}, 90}, 32, 32);
+  EXPECT_EQ(glm::vec3(r.albedo.rgb(10, 10)), glm::vec3(0, 1, 0));  // top-left now reads the green texel
+}
+
+}  // namespace

@@ -61,6 +61,8 @@ Shaded shade(pem::gpu::Context& ctx, const pem::Scene& scene, const pem::Image& 
   pem::ProbeLightingParams params;
   params.lights = 1;
   params.pem.base_width = 64;
+  // As a render builds it: only the levels its one glossiness needs.
+  params.pem.min_glossiness = params.pem.max_glossiness = g.value;
   auto lighting = pem::build_probe_lighting(ctx, probe, params);
   EXPECT_TRUE(lighting.ok()) << lighting.error().message;
   pem::UnshadowedShading shading;

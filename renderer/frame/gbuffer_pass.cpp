@@ -42,11 +42,11 @@ Expected<GBufferPass> GBufferPass::create(gpu::Context& ctx) {
   desc.vertex_spirv = gbuffer_vert;
   desc.fragment_spirv = gbuffer_frag;
   desc.vertex_attributes = {VK_FORMAT_R32G32B32_SFLOAT, VK_FORMAT_R32G32B32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT,
-                            VK_FORMAT_R32G32_SFLOAT};
+                            VK_FORMAT_R32G32_SFLOAT, VK_FORMAT_R32G32_SFLOAT};
   desc.color_formats = {VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT};
   desc.depth_format = VK_FORMAT_D32_SFLOAT;
   desc.push_constant_bytes = sizeof(GBufferParams);
-  desc.storage_buffers = 1;
+  desc.storage_buffers = 3;
   GBufferPass pass;
   pass.ctx_ = &ctx;
   PEM_TRY(pipeline, gpu::RasterPipeline::create(ctx, desc));
@@ -70,9 +70,9 @@ Expected<GBuffer> GBufferPass::render(const GpuMesh& mesh, const CameraBasis& ca
     draws.push_back({mesh.primitives[i].first_index, mesh.primitives[i].index_count,
                      gpu::push_bytes(params[i])});
   }
-  PEM_TRY(arena, gpu::DescriptorArena::create(*ctx_, 1, 1));
-  const std::array<const gpu::Buffer*, 4> vertex{&mesh.positions, &mesh.normals, &mesh.colors, &mesh.uv0};
-  const std::array<const gpu::Buffer*, 1> storage{&mesh.materials};
+  PEM_TRY(arena, gpu::DescriptorArena::create(*ctx_, 1, 3));
+  const std::array<const gpu::Buffer*, 5> vertex{&mesh.positions, &mesh.normals, &mesh.colors, &mesh.uv0, &mesh.uv1};
+  const std::array<const gpu::Buffer*, 3> storage{&mesh.materials, &mesh.textures, &mesh.texels};
   const float clear[4] = {0, 0, 0, 0};
   Status recorded = ok_status();
   PEM_CHECK(ctx_->submit_and_wait([&](VkCommandBuffer cmd) {

@@ -2,6 +2,7 @@
 
 #include <span>
 
+#include <glm/mat3x3.hpp>
 #include <glm/vec4.hpp>
 
 namespace pem {
@@ -12,6 +13,37 @@ Expected<gpu::Buffer> upload(gpu::Context& ctx, const std::vector<T>& values, Vk
   PEM_TRY(buffer, gpu::Buffer::create(ctx, values.size() * sizeof(T), usage));
   PEM_CHECK(buffer.upload(std::span<const T>(values)));
   return buffer;
+}
+
+// Mirrors MaterialData in shaders/gbuffer.frag (std430).
+struct MaterialData {
+  glm::vec4 base_color;
+  glm::vec4 params;
+  glm::ivec4 base_texture;
+  glm::vec4 uv_row0;
+  glm::vec4 uv_row1;
+};
+
+MaterialData material_data(const Material& m) {
+  MaterialData d;
+  d.base_color = m.base_color_factor;
+  d.params = {m.metallic_factor, m.roughness_factor, m.alpha_cutoff, float(int(m.alpha_mode))};
+  d.base_texture = {m.base_color_texture.texture, int32_t(m.base_color_texture.texcoord), 0, 0};
+  const glm::mat3& t = m.base_color_texture.uv_transform;  // column-major: t[column][row]
+  d.uv_row0 = {t[0][0], t[1][0], t[2][0], 0.0f};
+  d.uv_row1 = {t[0][1], t[1][1], t[2][1], 0.0f};
+  return d;
+}
+
+uint32_t wrap_code(Sampler::Wrap w) {
+  return w == Sampler::Wrap::Clamp ? 1u : w == Sampler::Wrap::Mirror ? 2u : 0u;
+}
+
+// The flags of shaders/texture_sampling.glsl. Without mipmaps the minifying filter
+// follows the magnifying one, as the reference renders do.
+uint32_t sampling_flags(const Texture& t) {
+  return (t.srgb ? 1u : 0u) | (t.sampler.mag_filter == Sampler::Filter::Nearest ? 2u : 0u) |
+         wrap_code(t.sampler.wrap_s) << 2 | wrap_code(t.sampler.wrap_t) << 4;
 }
 
 }  // namespace
@@ -25,18 +57,32 @@ Expected<GpuMesh> upload_mesh(gpu::Context& ctx, const Scene& scene) {
   PEM_TRY(normals, upload(ctx, scene.normals, vertex));
   PEM_TRY(colors, upload(ctx, scene.colors, vertex));
   PEM_TRY(uv0, upload(ctx, scene.uv0, vertex));
+  PEM_TRY(uv1, upload(ctx, scene.uv1.empty() ? scene.uv0 : scene.uv1, vertex));
   PEM_TRY(indices, upload(ctx, scene.indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT));
-  std::vector<glm::vec4> materials;
-  for (const Material& m : scene.materials) {
-    materials.push_back(m.base_color_factor);
-    materials.emplace_back(m.metallic_factor, m.roughness_factor, m.alpha_cutoff, float(int(m.alpha_mode)));
-  }
-  if (materials.empty()) materials = {glm::vec4(1.0f), glm::vec4(1.0f, 1.0f, 0.5f, 0.0f)};
+  std::vector<MaterialData> materials;
+  for (const Material& m : scene.materials) materials.push_back(material_data(m));
+  if (materials.empty()) materials.push_back(material_data(Material{}));
   PEM_TRY(material_buffer, upload(ctx, materials, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT));
+  std::vector<glm::uvec4> table;
+  std::vector<uint32_t> texels;
+  for (const Texture& t : scene.textures) {
+    table.emplace_back(uint32_t(texels.size()), t.width, t.height, sampling_flags(t));
+    for (size_t i = 0; i + 3 < t.rgba8.size(); i += 4)
+      texels.push_back(uint32_t(t.rgba8[i]) | uint32_t(t.rgba8[i + 1]) << 8 | uint32_t(t.rgba8[i + 2]) << 16 |
+                       uint32_t(t.rgba8[i + 3]) << 24);
+  }
+  // Vulkan buffers cannot be empty: a scene without textures binds one unused entry.
+  if (table.empty()) table.emplace_back(0u, 1u, 1u, 0u);
+  if (texels.empty()) texels.push_back(0xffffffffu);
+  PEM_TRY(table_buffer, upload(ctx, table, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT));
+  PEM_TRY(texel_buffer, upload(ctx, texels, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT));
   mesh.positions = std::move(positions);
   mesh.normals = std::move(normals);
   mesh.colors = std::move(colors);
   mesh.uv0 = std::move(uv0);
+  mesh.uv1 = std::move(uv1);
+  mesh.textures = std::move(table_buffer);
+  mesh.texels = std::move(texel_buffer);
   mesh.indices = std::move(indices);
   mesh.materials = std::move(material_buffer);
   mesh.primitives = scene.primitives;
