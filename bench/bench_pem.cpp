@@ -1,16 +1,18 @@
-// PEM stacks: build time and memory on the GPU, fast vs exact error per level, and the fit
-// of the fast levels' glossiness (docs/pem.md). Not a test: run by hand.
+// PEM stacks: build time and memory on the GPU, fast vs exact error per level, the fit of
+// the fast levels' exponents and the choice of the blend between levels (docs/pem.md).
+// Not a test: run by hand.
 //
-//   bench_pem --fit                    fit alpha_k of s_k = alpha_k / V_k (CPU, double)
-//   bench_pem --errors [--width W]     fast vs exact per level on the synthetic sky (CPU)
-//   bench_pem --bench [--budget S]     GPU build time / memory grid (Vulkan device)
-//   bench_pem --probe FILE ...         use a probe file instead of the synthetic sky
+//   bench_pem --bench [--budget S] [--probe FILE]   GPU grid: N x probe size x filter
+//   bench_pem --fit                                 fit s_k = a / V_k - b (CPU, double)
+//   bench_pem --errors [--width W] [--n N]          fast vs exact per level (CPU reference)
+//   bench_pem --lookup [--width W] [--lambda]       lookup error of blends, synthetic sky
+//   bench_pem --lookup-smooth [--width W]           the same on a smooth probe
+//   bench_pem --diag [--width W] [--n N] [--cpu]    energy per level, GPU (and CPU) builds
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <cstdlib>
 #include <numbers>
 #include <random>
 #include <string>
@@ -254,8 +256,9 @@ void run_errors(const pem::Image& probe, const std::vector<uint32_t>& ns) {
 // Lookup error against exact_lobe_integral for two ways of blending levels: linear in
 // b = sqrt(1 - g) and linear in u = 1/(s + 2) = (1 - g)/(3 - 2g).
 
-glm::dvec3 lookup_u(const pem::PemStack& stack, const pem::Direction& r, double g) {
-  const auto u_of = [](double gl) { return (1.0 - gl) / (3.0 - 2.0 * gl); };
+// Linear in x(g) between the levels' x, for x = u(g) = 1/(s + 2) or b(g) = sqrt(1 - g).
+glm::dvec3 lookup_linear(const pem::PemStack& stack, const pem::Direction& r, double g, bool in_b) {
+  const auto u_of = [&](double gl) { return in_b ? std::sqrt(1.0 - gl) : (1.0 - gl) / (3.0 - 2.0 * gl); };
   const double u = u_of(g);
   const auto& lv = stack.levels;
   if (u <= u_of(lv.front().glossiness)) return pem::pem_level_sample(lv.front(), r);
@@ -269,8 +272,8 @@ glm::dvec3 lookup_u(const pem::PemStack& stack, const pem::Direction& r, double 
   return pem::pem_level_sample(lv.back(), r);
 }
 
-// Variant 3: the blend weight that is L2-optimal for a point source when level k is a
-// Gaussian of variance v_k (v = 1/(s+2); level 0: texel box + bilinear tent, delta^2/4).
+// The library's weight (pem_blend), generalised: L2-optimal for a Gaussian source of
+// variance lambda * v (lambda = 0: a point source, as pem_blend).
 glm::dvec3 lookup_l2(const pem::PemStack& stack, const pem::Direction& r, double g, double lambda = 0.0) {
   const auto& lv = stack.levels;
   const auto v_of = [&](size_t k) {
@@ -293,7 +296,7 @@ glm::dvec3 lookup_l2(const pem::PemStack& stack, const pem::Direction& r, double
   return pem::pem_level_sample(lv.back(), r);
 }
 
-void run_lookup(const pem::Image& probe, uint32_t base) {
+void run_lookup(const pem::Image& probe, uint32_t base, bool lambda_sweep) {
   std::vector<pem::Light> one(1);
   one[0].rect = {0, 0, probe.width, probe.height};
   std::mt19937 rng(3);
@@ -310,6 +313,7 @@ void run_lookup(const pem::Image& probe, uint32_t base) {
   for (int i = 0; i < 48; ++i) dirs.push_back(glm::normalize(peak + 0.15 * pem::Direction{nd(rng), nd(rng), nd(rng)}));
   std::printf("# lookup error, probe %ux%u base %u, N=1: relative RMS over %zu directions (half near the peak)\n",
               probe.width, probe.height, base, dirs.size());
+  std::printf("# b: linear in sqrt(1-g); u: linear in 1/(s+2); L2: pem_lookup (pem_blend)\n");
   std::printf("%8s %9s %9s %9s %9s %9s %9s\n", "g", "fast b", "fast u", "fast L2", "exact b", "exact u", "exact L2");
   pem::PemBuildParams p;
   p.base_width = base;
@@ -317,7 +321,7 @@ void run_lookup(const pem::Image& probe, uint32_t base) {
   const pem::PemSet fast = pem::build_pem_set_cpu(probe, one, p);
   p.filter = pem::PemFilter::Exact;
   const pem::PemSet exact = pem::build_pem_set_cpu(probe, one, p);
-  if (std::getenv("PEM_LAMBDA")) {
+  if (lambda_sweep) {
     std::printf("# exact set, L2 blend with source variance lambda * v: mean relative RMS over g in (0, 0.999]\n");
     for (double lambda : {0.0, 0.1, 0.25, 0.5, 1.0, 2.0, 4.0}) {
       double total = 0;
@@ -342,9 +346,10 @@ void run_lookup(const pem::Image& probe, uint32_t base) {
     double e[6] = {0, 0, 0, 0, 0, 0}, ref = 0;
     for (const auto& r : dirs) {
       const glm::dvec3 x = pem::exact_lobe_integral(probe, one[0].rect, r, pem::Glossiness{g});
-      const glm::dvec3 v[6] = {pem::pem_lookup(fast.stacks[0], r, pem::Glossiness{g}), lookup_u(fast.stacks[0], r, g),
-                               lookup_l2(fast.stacks[0], r, g), pem::pem_lookup(exact.stacks[0], r, pem::Glossiness{g}),
-                               lookup_u(exact.stacks[0], r, g), lookup_l2(exact.stacks[0], r, g)};
+      const glm::dvec3 v[6] = {lookup_linear(fast.stacks[0], r, g, true), lookup_linear(fast.stacks[0], r, g, false),
+                               pem::pem_lookup(fast.stacks[0], r, pem::Glossiness{g}),
+                               lookup_linear(exact.stacks[0], r, g, true), lookup_linear(exact.stacks[0], r, g, false),
+                               pem::pem_lookup(exact.stacks[0], r, pem::Glossiness{g})};
       for (int i = 0; i < 6; ++i) e[i] += glm::dot(v[i] - x, v[i] - x);
       ref += glm::dot(x, x);
     }
@@ -401,7 +406,9 @@ std::vector<LevelError> level_errors(const pem::PemSet& fast, const pem::PemSet&
   return out;
 }
 
-int run_diag(uint32_t width, uint32_t n) {
+// Energy of each level summed over the stacks, GPU fast and exact (and the CPU exact
+// levels 3 and 5 of one stack with --cpu), against the probe's: a quick consistency check.
+int run_diag(uint32_t width, uint32_t n, bool cpu) {
   auto ctx = pem::gpu::Context::create(pem::gpu::context_options_from_environment());
   if (!ctx.ok()) return 1;
   const pem::Image probe = synthetic_sky(width);
@@ -419,7 +426,7 @@ int run_diag(uint32_t width, uint32_t n) {
     }
     std::printf("\n");
   }
-  if (std::getenv("PEM_DIAG_CPU")) {
+  if (cpu) {
     const auto layout = pem::pem_layout(256).value();
     for (size_t k : {3u, 5u}) {
       const auto& spec = layout.levels[k];
@@ -502,6 +509,18 @@ int run_bench(double budget, const std::string& probe_file) {
         std::fflush(stdout);
       }
       if (n == 16 && have[0] && have[1]) errors = level_errors(sets[0], sets[1]);
+      if (n > 1)
+        for (int fi = 0; fi < 2; ++fi) {
+          if (!have[fi]) continue;
+          std::printf("#   %s N=%u footprint area / level area per level:", fi == 0 ? "fast" : "exact", n);
+          for (size_t k = 0; k < sets[fi].stacks[0].levels.size(); ++k) {
+            uint64_t area = 0;
+            for (const auto& st : sets[fi].stacks) area += st.levels[k].footprint.texels();
+            const auto& l = sets[fi].stacks[0].levels[k];
+            std::printf(" %.2f", double(area) / (double(l.width) * l.height));
+          }
+          std::printf("\n");
+        }
     }
     if (!errors.empty()) {
       std::printf("# %u: fast vs exact at N=16, per level: relative L2 (largest relative error over texels > 1%% of peak)\n#",
@@ -517,16 +536,23 @@ int run_bench(double budget, const std::string& probe_file) {
 
 int main(int argc, char** argv) {
   std::string mode = "--bench", probe_file;
-  uint32_t width = 256;
+  uint32_t width = 256, n = 16;
   double budget = 60.0;
+  bool cpu = false, lambda_sweep = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--fit" || a == "--errors" || a == "--bench" || a == "--lookup" || a == "--lookup-smooth" || a == "--diag") mode = a;
+    if (a == "--fit" || a == "--errors" || a == "--bench" || a == "--lookup" || a == "--lookup-smooth" || a == "--diag")
+      mode = a;
     else if (a == "--width" && i + 1 < argc) width = uint32_t(std::stoul(argv[++i]));
+    else if (a == "--n" && i + 1 < argc) n = uint32_t(std::stoul(argv[++i]));
     else if (a == "--budget" && i + 1 < argc) budget = std::stod(argv[++i]);
     else if (a == "--probe" && i + 1 < argc) probe_file = argv[++i];
+    else if (a == "--cpu") cpu = true;
+    else if (a == "--lambda") lambda_sweep = true;
     else {
-      std::fprintf(stderr, "usage: bench_pem [--fit | --errors | --bench] [--width W] [--budget S] [--probe FILE]\n");
+      std::fprintf(stderr,
+                   "usage: bench_pem [--fit | --errors | --bench | --lookup | --lookup-smooth | --diag]\n"
+                   "                 [--width W] [--n N] [--budget S] [--probe FILE] [--cpu] [--lambda]\n");
       return 2;
     }
   }
@@ -542,13 +568,13 @@ int main(int argc, char** argv) {
   if (mode == "--fit") {
     run_fit();
   } else if (mode == "--diag") {
-    return run_diag(width, std::getenv("PEM_DIAG_N") ? uint32_t(std::atoi(std::getenv("PEM_DIAG_N"))) : 16u);
+    return run_diag(width, n, cpu);
   } else if (mode == "--lookup-smooth") {
-    run_lookup(smooth_probe(width), std::min(256u, width));
+    run_lookup(smooth_probe(width), std::min(256u, width), lambda_sweep);
   } else if (mode == "--lookup") {
-    run_lookup(load(width), std::min(256u, width));
+    run_lookup(load(width), std::min(256u, width), lambda_sweep);
   } else if (mode == "--errors") {
-    run_errors(load(width), {1, 16});
+    run_errors(load(width), {1, n});
   } else {
     return run_bench(budget, probe_file);
   }

@@ -5,17 +5,16 @@
 //   out(r) = sum over source texels q within the reach of r of
 //            L(q) * omega(q) * max(0, (r.q)^s - eps) / Z(row of r)
 // with Z the same sum over the whole sphere of omega(q) * max(0, (r.q)^s - eps).
-// One workgroup per output texel: its 256 invocations split the lobe's rows (R of them, a
-// power of two) and each row's columns (256 / R), walking only the columns within the reach
-// (per-row spans, one column of margin), then add up in shared memory. (Besides spreading
-// the work, this keeps every invocation's loop count far below llvmpipe's limit of 65535
-// loop iterations per invocation, past which lavapipe silently ends loops.)
-layout(local_size_x = 256) in;
+// One invocation per output texel. A dispatch walks one band of the region's rows (the
+// job's in_band_rows, sized so that an invocation runs at most ~30000 loop iterations:
+// llvmpipe silently ends the loops of an invocation past 65535 iterations in all); band 0
+// writes the texel, later bands add to it.
+layout(local_size_x = 64) in;
 #include "equirect.glsl"
 #include "pem_common.glsl"
 
 layout(std430, binding = 0) readonly buffer Src { float src[]; };
-layout(std430, binding = 1) writeonly buffer Out { float outv[]; };
+layout(std430, binding = 1) buffer Out { float outv[]; };
 layout(std430, binding = 2) readonly buffer Jobs { PemJob jobs[]; };
 layout(std430, binding = 3) readonly buffer GroupJob { uint group_job[]; };
 // cos theta[src_h], sin theta[src_h], omega[src_h], cos phi[src_w], sin phi[src_w].
@@ -25,6 +24,7 @@ layout(std430, binding = 5) readonly buffer Norms { float norms[]; };
 layout(push_constant) uniform Params {
   uint src_w, src_h, src_channels, out_w, out_h, group_base;
   float exponent, epsilon, cos_reach, reach;
+  uint band;
 } p;
 
 // log(1 - x) for x in [0, 1), accurate for small x.
@@ -33,13 +33,15 @@ float log1m(float x) {
   return log(1.0 - x);
 }
 
-shared vec3 partial[256];
-
 void main() {
   uint group = p.group_base + gl_WorkGroupID.x;
   PemJob job = jobs[group_job[group]];
-  uint idx = group - job.group_start;  // one texel per workgroup
-  uint lid = gl_LocalInvocationID.x;
+  uint idx = (group - job.group_start) * 64u + gl_LocalInvocationID.x;
+  if (idx >= job.out_w * job.out_h) return;
+  int band_y0 = int(job.in_y0 + p.band * job.in_band_rows);
+  int region_y1 = int(job.in_y0 + job.in_h);
+  if (band_y0 >= region_y1) return;  // this region has fewer bands
+  int band_y1 = min(region_y1, band_y0 + int(job.in_band_rows));
   uint ox = (job.out_x0 + idx % job.out_w) % p.out_w;
   uint oy = job.out_y0 + idx / job.out_w;
   float theta = PI * (float(oy) + 0.5) / float(p.out_h);
@@ -49,15 +51,11 @@ void main() {
 
   int rx0 = int(job.in_x0), rx1 = int(job.in_x0 + job.in_w);
   float rows_per_radian = float(p.src_h) / PI;
-  int ya = max(int(job.in_y0), int(ceil((theta - p.reach) * rows_per_radian - 0.5)) - 1);
-  int yb = min(int(job.in_y0 + job.in_h), int(floor((theta + p.reach) * rows_per_radian - 0.5)) + 2);
-  int row_threads = 1;
-  while (row_threads * 2 <= min(yb - ya, 256)) row_threads *= 2;
-  int col_threads = 256 / row_threads;
-  int t_row = int(lid) % row_threads, t_col = int(lid) / row_threads;
+  int ya = max(band_y0, int(ceil((theta - p.reach) * rows_per_radian - 0.5)) - 1);
+  int yb = min(band_y1, int(floor((theta + p.reach) * rows_per_radian - 0.5)) + 2);
   uint H = p.src_h, W = p.src_w;
   vec3 sum = vec3(0.0);
-  for (int yq = ya + t_row; yq < yb; yq += row_threads) {
+  for (int yq = ya; yq < yb; ++yq) {
     float cq = tab[yq], sq = tab[H + uint(yq)];
     // The columns of this row within the reach: |phi_q - phi| <= delta.
     float denom = st * sq;
@@ -77,7 +75,7 @@ void main() {
       i1 = int(floor(hi)) + 1;  // inclusive
       full = i1 - i0 + 1 >= int(W);
     }
-    // Up to two column intervals [a, b) inside the source rectangle.
+    // Up to two column intervals [a, b) inside the source rectangle, walked as one loop.
     ivec2 span0, span1 = ivec2(0, 0);
     if (full) {
       span0 = ivec2(rx0, rx1);
@@ -87,33 +85,30 @@ void main() {
       span0 = ivec2(max(n0, rx0), min(min(n1, int(W) - 1) + 1, rx1));
       if (n1 >= int(W)) span1 = ivec2(max(0, rx0), min(n1 - int(W) + 1, rx1));
     }
+    int len0 = max(0, span0.y - span0.x), len1 = max(0, span1.y - span1.x);
     vec3 row = vec3(0.0);
-    for (int s = 0; s < 2; ++s) {
-      ivec2 span = s == 0 ? span0 : span1;
-      for (int xq = span.x + t_col; xq < span.y; xq += col_threads) {
-        vec3 q = vec3(sq * tab[3u * H + uint(xq)], cq, sq * tab[3u * H + W + uint(xq)]);
-        vec3 d = r - q;
-        float x = 0.5 * dot(d, d);
-        if (x >= 1.0) continue;
-        float w = exp(p.exponent * log1m(x)) - p.epsilon;
-        if (w <= 0.0) continue;
-        uint i = job.in_offset + ((uint(yq) - job.in_y0) * job.in_stride + (uint(xq) - job.in_x0)) * p.src_channels;
-        row += w * vec3(src[i], src[i + 1u], src[i + 2u]);
-      }
+    for (int k = 0; k < len0 + len1; ++k) {
+      int xq = k < len0 ? span0.x + k : span1.x + (k - len0);
+      vec3 q = vec3(sq * tab[3u * H + uint(xq)], cq, sq * tab[3u * H + W + uint(xq)]);
+      vec3 d = r - q;
+      float x = 0.5 * dot(d, d);
+      if (x >= 1.0) continue;
+      float w = exp(p.exponent * log1m(x)) - p.epsilon;
+      if (w <= 0.0) continue;
+      uint i = job.in_offset + ((uint(yq) - job.in_y0) * job.in_stride + (uint(xq) - job.in_x0)) * p.src_channels;
+      row += w * vec3(src[i], src[i + 1u], src[i + 2u]);
     }
     sum += row * tab[2u * H + uint(yq)];
   }
-  partial[lid] = sum;
-  barrier();
-  for (uint stride = 128u; stride > 0u; stride >>= 1u) {
-    if (lid < stride) partial[lid] += partial[lid + stride];
-    barrier();
-  }
-  if (lid == 0u) {
-    vec3 v = partial[0] / norms[oy];
-    uint o = job.out_offset + idx * 3u;
+  vec3 v = sum / norms[oy];
+  uint o = job.out_offset + idx * 3u;
+  if (p.band == 0u) {
     outv[o] = v.r;
     outv[o + 1u] = v.g;
     outv[o + 2u] = v.b;
+  } else {
+    outv[o] += v.r;
+    outv[o + 1u] += v.g;
+    outv[o + 2u] += v.b;
   }
 }

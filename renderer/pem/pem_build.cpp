@@ -26,16 +26,19 @@ constexpr double kPi = std::numbers::pi;
 constexpr uint32_t kGroupSize = 64;
 constexpr uint32_t kMaxGroupsPerDispatch = 65535;
 // Exact filter: inner-loop iterations (estimated) per submission, so that no submission
-// runs for long on a slow device (lavapipe: about 1e8 per second on 2 cores).
-constexpr double kExactEvaluationsPerSubmit = 4e8;
+// runs for long on a slow device (lavapipe: about 3e8 per second on 2 cores).
+constexpr double kExactEvaluationsPerSubmit = 2e9;
+// Exact filter: loop iterations one invocation may run per dispatch. llvmpipe ends every
+// loop of an invocation, silently, once they have run 65535 iterations in all.
+constexpr uint32_t kExactIterationsPerBand = 30000;
 
 // Mirrors PemJob of shaders/pem_common.glsl.
 struct Job {
   uint32_t out_offset, out_x0, out_y0, out_w, out_h;
   uint32_t in_offset, in_x0, in_y0, in_w, in_h;
-  uint32_t in_stride, group_start;
+  uint32_t in_stride, group_start, in_band_rows;
 };
-static_assert(sizeof(Job) == 12 * sizeof(uint32_t));
+static_assert(sizeof(Job) == 13 * sizeof(uint32_t));
 
 struct Level0Push {
   uint32_t probe_w, probe_h, channels, factor, base_w, group_base;
@@ -52,6 +55,7 @@ struct FilterPush {
 struct ExactPush {
   uint32_t src_w, src_h, src_channels, out_w, out_h, group_base;
   float exponent, epsilon, cos_reach, reach;
+  uint32_t band;
 };
 
 // A stored footprint: where it lives (in floats) in its buffer.
@@ -76,19 +80,25 @@ struct Pass {
   std::vector<double> group_cost;  // estimated inner-loop work per group (exact passes)
   gpu::Buffer job_buffer, group_buffer, norm_buffer;
 
-  // `texels_per_group`: 64 for the fast kernels, 1 for the exact one (a workgroup a texel).
-  void add(Job job, double cost_per_texel = 0.0, uint32_t texels_per_group = kGroupSize) {
+  void add(Job job, double cost_per_texel = 0.0) {
     job.group_start = uint32_t(group_job.size());
     const uint32_t texels = job.out_w * job.out_h;
-    const uint32_t groups = (texels + texels_per_group - 1) / texels_per_group;
+    const uint32_t groups = (texels + kGroupSize - 1) / kGroupSize;
     const auto index = uint32_t(jobs.size());
     jobs.push_back(job);
     for (uint32_t g = 0; g < groups; ++g) {
       group_job.push_back(index);
-      group_cost.push_back(cost_per_texel * texels_per_group);
+      group_cost.push_back(cost_per_texel * kGroupSize);
     }
   }
   uint32_t groups() const { return uint32_t(group_job.size()); }
+  // Exact passes: the row bands of job j, and the most of any job.
+  uint32_t bands(size_t j) const { return (jobs[j].in_h + jobs[j].in_band_rows - 1) / jobs[j].in_band_rows; }
+  uint32_t max_bands() const {
+    uint32_t m = 1;
+    for (size_t j = 0; j < jobs.size(); ++j) m = std::max(m, bands(j));
+    return m;
+  }
   Status upload(gpu::Context& ctx) {
     if (jobs.empty()) return ok_status();
     PEM_TRY(jb, gpu::Buffer::create(ctx, jobs.size() * sizeof(Job)));
@@ -108,6 +118,7 @@ Job make_job(const Placed& out, uint32_t in_offset, const TexelRect& in, uint32_
   j.in_offset = in_offset;
   j.in_x0 = in.x0, j.in_y0 = in.y0, j.in_w = in.width(), j.in_h = in.height();
   j.in_stride = in_stride;
+  j.in_band_rows = std::max<uint32_t>(1, kExactIterationsPerBand / (in.width() + 4));
   return j;
 }
 
@@ -189,14 +200,15 @@ Dispatch make_dispatch(const gpu::ComputeKernel& kernel, std::vector<const gpu::
 
 // Splits a pass's groups into dispatches of at most kMaxGroupsPerDispatch groups, and
 // starts a new submission whenever the estimated cost would pass `budget`.
-void schedule(const Dispatch& proto, const Pass& pass, double budget, std::vector<std::vector<Dispatch>>& submits,
-              double& pending_cost, uint64_t& evaluations) {
+void schedule(const Dispatch& proto, const std::vector<double>& group_cost, double budget,
+              std::vector<std::vector<Dispatch>>& submits, double& pending_cost, uint64_t& evaluations) {
+  const auto groups = uint32_t(group_cost.size());
   uint32_t g = 0;
-  while (g < pass.groups()) {
+  while (g < groups) {
     uint32_t end = g;
     double cost = 0.0;
-    while (end < pass.groups() && end - g < kMaxGroupsPerDispatch) {
-      const double c = pass.group_cost[end];
+    while (end < groups && end - g < kMaxGroupsPerDispatch) {
+      const double c = group_cost[end];
       if (end > g && budget > 0.0 && pending_cost + cost + c > budget) break;
       cost += c;
       ++end;
@@ -335,7 +347,7 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
     const Level0Push push{probe.width, probe.height, probe.channels, factor, base_w, 0};
     schedule(make_dispatch(level0_kernel, {&probe_buffer, &levels_buffer, &pass.job_buffer, &pass.group_buffer}, push,
                            offsetof(Level0Push, group_base)),
-             pass, 0.0, submits, pending, evaluations);
+             pass.group_cost, 0.0, submits, pending, evaluations);
   }
   const auto filter_dispatch = [&](Pass& pass, const gpu::Buffer& in, const gpu::Buffer& out, const PemFastTables& t,
                                    const TableRef& ref) -> Status {
@@ -344,7 +356,7 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
                           ref.frac_base, ref.pre_base, ref.post_base, 0};
     schedule(make_dispatch(filter_kernel, {&in, &out, &pass.job_buffer, &pass.group_buffer, &itab_buffer, &ftab_buffer},
                            push, offsetof(FilterPush, group_base)),
-             pass, 0.0, submits, pending, evaluations);
+             pass.group_cost, 0.0, submits, pending, evaluations);
     return ok_status();
   };
   const auto exact_dispatch = [&](Pass& pass, const gpu::Buffer& src, const gpu::Buffer& tab, uint32_t src_w,
@@ -355,12 +367,20 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
     for (double z : pem_exact_row_norms(lobe, src_w, src_h, spec.width, spec.height)) norms.push_back(float(z));
     PEM_TRY(norm_buffer, make_buffer(ctx, norms, device_bytes));
     pass.norm_buffer = std::move(norm_buffer);
-    const ExactPush push{src_w, src_h, channels, spec.width, spec.height, 0, float(lobe.exponent), float(lobe.epsilon),
-                         float(lobe.cos_reach), float(lobe.reach)};
-    schedule(make_dispatch(exact_kernel,
-                           {&src, &levels_buffer, &pass.job_buffer, &pass.group_buffer, &tab, &pass.norm_buffer}, push,
-                           offsetof(ExactPush, group_base)),
-             pass, kExactEvaluationsPerSubmit, submits, pending, evaluations);
+    // One dispatch per band of rows; a group's cost is its job's share for that band.
+    for (uint32_t band = 0; band < pass.max_bands(); ++band) {
+      const ExactPush push{src_w, src_h, channels, spec.width, spec.height, 0, float(lobe.exponent),
+                           float(lobe.epsilon), float(lobe.cos_reach), float(lobe.reach), band};
+      std::vector<double> cost(pass.groups());
+      for (uint32_t g = 0; g < pass.groups(); ++g) {
+        const uint32_t bands = pass.bands(pass.group_job[g]);
+        cost[g] = band < bands ? pass.group_cost[g] / bands : 0.0;
+      }
+      schedule(make_dispatch(exact_kernel,
+                             {&src, &levels_buffer, &pass.job_buffer, &pass.group_buffer, &tab, &pass.norm_buffer},
+                             push, offsetof(ExactPush, group_base)),
+               cost, kExactEvaluationsPerSubmit, submits, pending, evaluations);
+    }
     return ok_status();
   };
 
@@ -389,7 +409,7 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
         const DownsamplePush push{above.width, above.height, 0};
         schedule(make_dispatch(downsample_kernel, {in_buffer, &down_buffer, &pass.job_buffer, &pass.group_buffer}, push,
                                offsetof(DownsamplePush, group_base)),
-                 pass, 0.0, submits, pending, evaluations);
+                 pass.group_cost, 0.0, submits, pending, evaluations);
         in_buffer = &down_buffer;
         in_placed = down_placed[k];
       }
@@ -404,7 +424,7 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
       for (size_t i = 0; i < n_stacks; ++i) {
         const Placed& src = placed[i][0];
         pass.add(make_job(placed[i][lambert], src.offset, src.fp, src.fp.width()),
-                 exact_cost_per_texel(src.fp, base_w, base_h, reach), 1);
+                 exact_cost_per_texel(src.fp, base_w, base_h, reach));
       }
       PEM_CHECK(exact_dispatch(pass, levels_buffer, base_tab_buffer, base_w, base_h, 3, spec, 1.0));
     }
@@ -417,7 +437,7 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
       for (size_t i = 0; i < n_stacks; ++i) {
         const TexelRect& r = lights[i].rect;
         pass.add(make_job(placed[i][k], (r.y0 * probe.width + r.x0) * probe.channels, r, probe.width),
-                 exact_cost_per_texel(r, probe.width, probe.height, reach), 1);
+                 exact_cost_per_texel(r, probe.width, probe.height, reach));
       }
       PEM_CHECK(exact_dispatch(pass, probe_buffer, probe_tab_buffer, probe.width, probe.height, probe.channels, spec,
                                spec.exponent));
