@@ -8,7 +8,10 @@
 #include "frame/background_pass.hpp"
 #include "frame/gbuffer_pass.hpp"
 #include "frame/gpu_mesh.hpp"
+#include "frame/lit_shading_pass.hpp"
 #include "frame/shading_pass.hpp"
+#include "frame/shadow_pass.hpp"
+#include "probe/equirect.hpp"
 #include "lighting/probe_lighting.hpp"
 #include "scene/default_scene.hpp"
 #include "scene/gltf_import.hpp"
@@ -44,6 +47,27 @@ void apply_override(Scene& scene, MaterialOverride override) {
   if (override != MaterialOverride::Mirror) return;
   for (Material& m : scene.materials) m.base_color_factor = glm::vec4(1.0f);
   std::fill(scene.colors.begin(), scene.colors.end(), glm::vec4(1.0f));
+}
+
+// Provisional presets: lights and shadow-map size per quality.
+uint32_t preset_lights(Quality q) { return q == Quality::Draft ? 8 : q == Quality::High ? 64 : 32; }
+uint32_t preset_shadow_map_size(Quality q) { return q == Quality::High ? 1024 : 512; }
+
+// A light's PEM adds nothing where it has no energy, so it gets neither stack lookups
+// nor a shadow map.
+ProbeLighting drop_dark_lights(ProbeLighting lighting) {
+  ProbeLighting kept;
+  kept.lights.requested = lighting.lights.requested;
+  kept.lights.note = lighting.lights.note;
+  kept.pems.params = lighting.pems.params;
+  for (size_t i = 0; i < lighting.lights.lights.size(); ++i) {
+    const Light& l = lighting.lights.lights[i];
+    if (!(l.energy.x > 0 || l.energy.y > 0 || l.energy.z > 0)) continue;
+    kept.lights.lights.push_back(l);
+    kept.pems.stacks.push_back(std::move(lighting.pems.stacks[i]));
+  }
+  kept.lights.produced = uint32_t(kept.lights.lights.size());
+  return kept;
 }
 
 Glossiness shading_glossiness(const RenderRequest& r) {
@@ -97,13 +121,16 @@ Expected<RenderResult> render(gpu::Context& ctx, const RenderRequest& request) {
     PEM_TRY(mesh, upload_mesh(ctx, scene));
     PEM_TRY(pass, GBufferPass::create(ctx));
     PEM_TRY(gbuffer, pass.render(mesh, basis));
+    const Glossiness g = shading_glossiness(request);
+    const bool mirror = g.value >= 1.0;
     ProbeLightingParams params;
-    params.lights = 1;  // without shadows the whole probe's stack is the sum of every region's
+    // The mirror is not shadowed, and without shadows the whole probe's stack is the sum of
+    // every region's: one light suffices.
+    params.lights = mirror ? 1 : request.lights.value_or(preset_lights(request.quality));
     params.pem.base_width = request.pem_width.value_or(256);
     params.pem.filter = request.pem_filter.value_or(PemFilter::Fast);
-    const Glossiness g = shading_glossiness(request);
     params.pem.min_glossiness = params.pem.max_glossiness = g.value;
-    PEM_TRY(lighting, build_probe_lighting(ctx, probe.image, params));
+    PEM_TRY(built, build_probe_lighting(ctx, probe.image, params));
     UnshadowedShading shading;
     shading.glossiness = g;
     shading.rotation = Degrees{request.probe_rotation_deg};
@@ -111,9 +138,23 @@ Expected<RenderResult> render(gpu::Context& ctx, const RenderRequest& request) {
                          : request.background == BackgroundMode::Transparent ? Background::Transparent
                                                                              : Background::Colour;
     shading.background_colour = request.background_colour;
-    PEM_TRY(frame, shade_unshadowed(ctx, gbuffer, basis, probe.image, lighting.pems.stacks.at(0), shading));
-    result.frame = std::move(frame);
-    result.notes.push_back("shading: image-based lighting through the probe's PEM stack; shadows are not rendered yet");
+    if (mirror) {
+      PEM_TRY(frame, shade_unshadowed(ctx, gbuffer, basis, probe.image, built.pems.stacks.at(0), shading));
+      result.frame = std::move(frame);
+      result.notes.push_back("shading: mirror lookups in the probe, without visibility");
+    } else {
+      const ProbeLighting lighting = drop_dark_lights(std::move(built));
+      if (!lighting.lights.note.empty()) result.notes.push_back("lights: " + lighting.lights.note);
+      std::vector<glm::dvec3> toward;
+      for (const Light& l : lighting.lights.lights)
+        toward.push_back(world_to_probe(l.direction, Degrees{-request.probe_rotation_deg}));
+      const uint32_t map_size = request.shadow_map_size.value_or(preset_shadow_map_size(request.quality));
+      PEM_TRY(maps, render_shadow_maps(ctx, mesh, toward, map_size));
+      PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, probe.image, lighting, maps, shading));
+      result.frame = std::move(frame);
+      result.notes.push_back("shading: " + std::to_string(lighting.lights.lights.size()) +
+                             " lights with shadow maps of " + std::to_string(map_size) + "^2");
+    }
     if (request.material_override == MaterialOverride::None)
       result.notes.push_back("materials: shaded as Lambertian with their base colour (the metallic-roughness model is not applied yet)");
     return result;

@@ -137,8 +137,9 @@ Status DeviceImage::upload(std::span<const std::byte> texels) {
   });
 }
 
-void DeviceImage::record_copy_to(VkCommandBuffer cmd, VkBuffer buffer) const {
+void DeviceImage::record_copy_to(VkCommandBuffer cmd, VkBuffer buffer, VkDeviceSize offset) const {
   VkBufferImageCopy region{};
+  region.bufferOffset = offset;
   region.imageSubresource = {aspect_of(format_), 0, 0, 1};
   region.imageExtent = {width_, height_, 1};
   transition(cmd, image_, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, aspect_of(format_));

@@ -34,7 +34,7 @@ class DeviceImage {
   Status upload(std::span<const std::byte> texels);
   Status download(std::span<std::byte> texels) const;
   // Records a copy of every texel into `buffer` (tightly packed rows) for compute passes.
-  void record_copy_to(VkCommandBuffer cmd, VkBuffer buffer) const;
+  void record_copy_to(VkCommandBuffer cmd, VkBuffer buffer, VkDeviceSize offset = 0) const;
 
  private:
   void reset();
