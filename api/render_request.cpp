@@ -164,7 +164,8 @@ Expected<RenderRequest> parse_render_request(const json& j, const RequestLimits&
     r.quality = q;
   }
   if (j.contains("lights")) {
-    PEM_TRY(n, positive_integer(j["lights"], ".lights", 4096));
+    // Shading loops over lights; lavapipe caps a shader invocation at 65535 loop iterations.
+    PEM_TRY(n, positive_integer(j["lights"], ".lights", 1024));
     r.lights = n;
   }
   if (j.contains("shadow_map_size")) {

@@ -8,6 +8,7 @@
 //   bench_pem --lookup [--width W] [--lambda]       lookup error of blends, synthetic sky
 //   bench_pem --lookup-smooth [--width W]           the same on a smooth probe
 //   bench_pem --diag [--width W] [--n N] [--cpu]    energy per level, GPU (and CPU) builds
+//   bench_pem --pole                                energy per level of one texel vs latitude
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -160,13 +161,12 @@ void run_fit() {
           fast[k].push_back(pem::pem_level_image(level));
         }
       }
+      std::vector<pem::TexelRect> rects;
+      for (const Impulse& imp : impulses) rects.push_back(imp.rect);
       const auto residual = [&](size_t k, double s) {
         double err = 0, ref = 0;
-        for (size_t i = 0; i < impulses.size(); ++i) {
-          const pem::PemLevel x =
-              pem::pem_exact_level_cpu(probe, impulses[i].rect, s, specs[k].width, specs[k].height);
-          accumulate_error(fast[k][i], pem::pem_level_image(x), err, ref);
-        }
+        const auto x = pem::pem_exact_levels_cpu(probe, rects, s, specs[k].width, specs[k].height);
+        for (size_t i = 0; i < impulses.size(); ++i) accumulate_error(fast[k][i], pem::pem_level_image(x[i]), err, ref);
         return std::sqrt(err / ref);
       };
       for (size_t k = 1; k < specs.size(); ++k) {
@@ -430,9 +430,9 @@ int run_diag(uint32_t width, uint32_t n, bool cpu) {
     const auto layout = pem::pem_layout(256).value();
     for (size_t k : {3u, 5u}) {
       const auto& spec = layout.levels[k];
-      const pem::PemLevel l = pem::pem_exact_level_cpu(probe, {0, 0, probe.width, probe.height}, spec.exponent,
-                                                       spec.width, spec.height);
-      std::printf("cpu exact N=1 L%zu %.6g\n", k, pem::pem_level_energy(l).g);
+      const auto l = pem::pem_exact_levels_cpu(probe, {{0, 0, probe.width, probe.height}}, spec.exponent, spec.width,
+                                               spec.height);
+      std::printf("cpu exact N=1 L%zu %.6g\n", k, pem::pem_level_energy(l[0]).g);
     }
   }
   pem::RadiantEnergy total(0.0);
@@ -440,6 +440,32 @@ int run_diag(uint32_t width, uint32_t n, bool cpu) {
     for (uint32_t x = 0; x < probe.width; ++x)
       total += glm::dvec3(probe.rgb(x, y)) * pem::texel_solid_angle(y, probe.width, probe.height);
   std::printf("probe energy %.6g\n", total.g);
+  return 0;
+}
+
+// Energy kept per level by a single texel at several distances from the pole (GPU build,
+// 512 x 256 probe, base 256): fast keeps it exactly; exact samples the lobe integral at texel
+// centres, whose midpoint sum is high for a point near a pole at the coarse levels.
+int run_pole() {
+  auto ctx = pem::gpu::Context::create(pem::gpu::context_options_from_environment());
+  if (!ctx.ok()) return 1;
+  std::printf("# single texel, probe 512x256, base 256: level energy / texel energy - 1, per level\n");
+  for (uint32_t row : {0u, 2u, 7u, 14u, 21u, 28u, 43u, 64u, 128u}) {
+    pem::Image probe = pem::Image::make(512, 256, 3, 0.0f);
+    probe.at(100, row)[0] = probe.at(100, row)[1] = probe.at(100, row)[2] = 1.0f;
+    std::vector<pem::Light> one(1);
+    one[0].rect = {0, 0, 512, 256};
+    const double e = pem::texel_solid_angle(row, 512, 256);
+    for (pem::PemFilter f : {pem::PemFilter::Fast, pem::PemFilter::Exact}) {
+      pem::PemBuildParams p;
+      p.filter = f;
+      auto set = pem::build_pem_set_gpu(**ctx, probe, one, p);
+      if (!set.ok()) return 1;
+      std::printf("theta %6.2f deg %5s:", (row + 0.5) * 180.0 / 256, f == pem::PemFilter::Fast ? "fast" : "exact");
+      for (const auto& l : set->stacks[0].levels) std::printf(" %+8.4f%%", 100.0 * (pem::pem_level_energy(l).g / e - 1.0));
+      std::printf("\n");
+    }
+  }
   return 0;
 }
 
@@ -541,7 +567,8 @@ int main(int argc, char** argv) {
   bool cpu = false, lambda_sweep = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--fit" || a == "--errors" || a == "--bench" || a == "--lookup" || a == "--lookup-smooth" || a == "--diag")
+    if (a == "--fit" || a == "--errors" || a == "--bench" || a == "--lookup" || a == "--lookup-smooth" || a == "--diag" ||
+        a == "--pole")
       mode = a;
     else if (a == "--width" && i + 1 < argc) width = uint32_t(std::stoul(argv[++i]));
     else if (a == "--n" && i + 1 < argc) n = uint32_t(std::stoul(argv[++i]));
@@ -567,6 +594,8 @@ int main(int argc, char** argv) {
   };
   if (mode == "--fit") {
     run_fit();
+  } else if (mode == "--pole") {
+    return run_pole();
   } else if (mode == "--diag") {
     return run_diag(width, n, cpu);
   } else if (mode == "--lookup-smooth") {

@@ -300,9 +300,10 @@ TEST_F(GpuTest, PemConstantProbeStaysConstantAtEveryLevelAndDirection) {
 }
 
 TEST_F(GpuTest, PemSingleTexelOfAMillionKeepsItsEnergyAtEveryLevel) {
-  // Fast keeps energy exactly wherever the texel is, poles included; the exact lobe
-  // integral is sampled at texel centres, whose midpoint sum is a few % high for a point
-  // within ~20 deg of a pole at the 32-wide levels (docs/pem.md), so it is checked at
+  // Fast keeps a texel's energy to 0.16 % at its pyramid levels wherever it is, poles
+  // included (its Lambert level, a lobe integral on 32 x 16, to 0.64 %: docs/pem.md). The
+  // exact lobe integral is sampled at texel centres, whose midpoint sum is up to 3 % high
+  // for a point within ~20 deg of a pole at the 32-wide levels, so it is checked at
   // 45..135 deg from the pole.
   struct Case {
     PemFilter filter;
@@ -417,8 +418,16 @@ TEST_F(GpuTest, PemLookupsAtExtremeGlossinessAreFiniteAndMatchTheLobeIntegral) {
   EXPECT_LT(total[1], total[0]);  // exact is the tighter
 }
 
-void expect_gpu_matches_cpu(pem::gpu::Context& ctx, PemFilter filter) {
+// `channels`: 3, or 4 (RGBA: alpha is ignored).
+void expect_gpu_matches_cpu(pem::gpu::Context& ctx, PemFilter filter, uint32_t channels) {
   Image probe = random_probe(128, 21, 2.0f);
+  if (channels == 4) {
+    Image rgba = Image::make(probe.width, probe.height, 4, 0.25f);
+    for (uint32_t y = 0; y < probe.height; ++y)
+      for (uint32_t x = 0; x < probe.width; ++x)
+        for (int c = 0; c < 3; ++c) rgba.at(x, y)[c] = probe.at(x, y)[c];
+    probe = rgba;
+  }
   const auto lights = regions(probe, 8);
   const PemBuildParams p = params(filter, 64);
   const PemSet gpu_set = build(ctx, probe, lights, p);
@@ -442,9 +451,11 @@ void expect_gpu_matches_cpu(pem::gpu::Context& ctx, PemFilter filter) {
   std::printf("[ %s ] largest GPU vs CPU relative difference: %.3g\n", name(filter), worst);
 }
 
-TEST_F(GpuTest, PemFastBuildOnTheGpuMatchesTheCpuReference) { expect_gpu_matches_cpu(gpu(), PemFilter::Fast); }
+TEST_F(GpuTest, PemFastBuildOnTheGpuMatchesTheCpuReference) { expect_gpu_matches_cpu(gpu(), PemFilter::Fast, 3); }
 
-TEST_F(GpuTest, PemExactBuildOnTheGpuMatchesTheCpuReference) { expect_gpu_matches_cpu(gpu(), PemFilter::Exact); }
+TEST_F(GpuTest, PemExactBuildOnTheGpuMatchesTheCpuReferenceOnAnRgbaProbe) {
+  expect_gpu_matches_cpu(gpu(), PemFilter::Exact, 4);
+}
 
 // A Lambert lobe over the whole of a 512 x 256 probe walks 65k source texels per output
 // texel: more loop iterations than llvmpipe lets one invocation run (65535), so the exact
@@ -575,6 +586,8 @@ TEST_F(GpuTest, PemBuildRejectsInvalidInputs) {
   outside[0].rect.x1 = 65;
   EXPECT_EQ(code(probe, outside, params(PemFilter::Fast, 64)), invalid);
   EXPECT_EQ(code(probe, lights, params(PemFilter::Fast, 256)), "ok");  // base clamps to the probe's width
+  const Image wide = Image::make(2048, 1024, 3, 1.0f);
+  EXPECT_EQ(code(wide, whole(wide), params(PemFilter::Fast, 8)), pem::to_string(pem::ErrorCode::Unsupported));
   EXPECT_THROW(pem::build_pem_set_cpu(probe, {}, params(PemFilter::Fast, 64)), std::invalid_argument);
 }
 

@@ -31,6 +31,8 @@ constexpr double kExactEvaluationsPerSubmit = 2e9;
 // Exact filter: loop iterations one invocation may run per dispatch. llvmpipe ends every
 // loop of an invocation, silently, once they have run 65535 iterations in all.
 constexpr uint32_t kExactIterationsPerBand = 30000;
+// Level 0 loops over factor^2 probe texels per invocation: kept far below that limit too.
+constexpr uint32_t kMaxLevel0Factor = 128;
 
 // Mirrors PemJob of shaders/pem_common.glsl.
 struct Job {
@@ -240,6 +242,10 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
   const size_t n_levels = layout.levels.size();
   const size_t lambert = n_levels - 1;
   const uint32_t factor = probe.width / params.base_width;
+  if (factor > kMaxLevel0Factor)
+    return make_error(ErrorCode::Unsupported, "PEM level 0 would box " + std::to_string(factor) + " x " +
+                                                  std::to_string(factor) + " probe texels per texel (at most " +
+                                                  std::to_string(kMaxLevel0Factor) + "); use a larger base width");
   const uint32_t base_w = params.base_width, base_h = base_w / 2;
   const bool fast = params.filter == PemFilter::Fast;
   const size_t n_stacks = lights.size();

@@ -145,8 +145,10 @@ struct LevelSource {
   glm::dvec3 at(uint32_t x, uint32_t y) const { return level->at(x, y); }
 };
 
+// `norms`: pem_exact_row_norms of the lobe and grids.
 template <class Source>
-DLevel exact_level(const Source& src, const PemLobe& lobe, uint32_t width, uint32_t height) {
+DLevel exact_level(const Source& src, const PemLobe& lobe, uint32_t width, uint32_t height,
+                   const std::vector<double>& norms) {
   DLevel out;
   out.width = width;
   out.height = height;
@@ -160,7 +162,6 @@ DLevel exact_level(const Source& src, const PemLobe& lobe, uint32_t width, uint3
   }
   std::vector<Direction> col_dir(sw);
   for (uint32_t x = 0; x < sw; ++x) col_dir[x] = {std::cos(column_phi(x, sw)), 0.0, std::sin(column_phi(x, sw))};
-  const std::vector<double> norms = pem_exact_row_norms(lobe, sw, sh, width, height);
   out.for_each_texel([&](uint32_t x, uint32_t y) {
     const double theta = row_theta(y, height), phi = column_phi(x, width);
     const double ct = std::cos(theta), st = std::sin(theta);
@@ -269,6 +270,16 @@ PemSet build_pem_set_cpu(const Image& probe, const std::vector<Light>& lights, c
   std::vector<PemFastTables> tables(n);
   for (size_t k = 1; k + 1 < n; ++k) tables[k] = pem_fast_tables(layout.levels[k]);
   const PemFastTables prefilter_tables = pem_fast_tables(pem_prefilter_spec(set.params.base_width));
+  // The exact filter's normalisers, per level (fast: the Lambert level, from level 0).
+  std::vector<std::vector<double>> norms(n);
+  for (size_t k = 1; k < n; ++k) {
+    const PemLevelSpec& spec = layout.levels[k];
+    const bool fast = set.params.filter == PemFilter::Fast;
+    if (!needed[k] || (fast && k + 1 < n)) continue;
+    norms[k] = fast ? pem_exact_row_norms(pem_lobe(1.0), set.params.base_width, set.params.base_width / 2, spec.width,
+                                          spec.height)
+                    : pem_exact_row_norms(pem_lobe(spec.exponent), probe.width, probe.height, spec.width, spec.height);
+  }
 
   for (const Light& light : lights) {
     PemStack stack;
@@ -291,14 +302,15 @@ PemSet build_pem_set_cpu(const Image& probe, const std::vector<Light>& lights, c
       if (needed[n - 1]) {
         const PemLevelSpec& spec = layout.levels[n - 1];
         const LevelSource src{&level0, level0.fp};
-        stack.levels[n - 1] = to_level(exact_level(src, pem_lobe(1.0), spec.width, spec.height), 0.0);
+        stack.levels[n - 1] = to_level(exact_level(src, pem_lobe(1.0), spec.width, spec.height, norms[n - 1]), 0.0);
       }
     } else {
       for (size_t k = 1; k < n; ++k) {
         if (!needed[k]) continue;
         const PemLevelSpec& spec = layout.levels[k];
         const ProbeSource src{&probe, light.rect};
-        stack.levels[k] = to_level(exact_level(src, pem_lobe(spec.exponent), spec.width, spec.height), spec.glossiness);
+        stack.levels[k] = to_level(exact_level(src, pem_lobe(spec.exponent), spec.width, spec.height, norms[k]),
+                                   spec.glossiness);
       }
     }
     set.stacks.push_back(std::move(stack));
@@ -321,10 +333,16 @@ PemLevel pem_fast_level_cpu(const PemLevel& above, const PemLevelSpec& spec) {
   return to_level(fast_filter(in, pem_fast_tables(spec)), spec.glossiness);
 }
 
-PemLevel pem_exact_level_cpu(const Image& probe, const TexelRect& region, double exponent, uint32_t width,
-                             uint32_t height) {
-  const ProbeSource src{&probe, region};
-  return to_level(exact_level(src, pem_lobe(exponent), width, height), 1.0 - 1.0 / exponent);
+std::vector<PemLevel> pem_exact_levels_cpu(const Image& probe, const std::vector<TexelRect>& regions,
+                                           double exponent, uint32_t width, uint32_t height) {
+  const PemLobe lobe = pem_lobe(exponent);
+  const std::vector<double> norms = pem_exact_row_norms(lobe, probe.width, probe.height, width, height);
+  std::vector<PemLevel> levels;
+  for (const TexelRect& region : regions) {
+    const ProbeSource src{&probe, region};
+    levels.push_back(to_level(exact_level(src, lobe, width, height, norms), 1.0 - 1.0 / exponent));
+  }
+  return levels;
 }
 
 glm::dvec3 pem_level_sample(const PemLevel& level, const Direction& r) {

@@ -65,11 +65,11 @@ PemSet build_pem_set_cpu(const Image& probe, const std::vector<Light>& lights, c
 // - one fast level from the level above it (the 2x2 downsample if spec.downsample, then the
 //   filter of pem_fast_tables(spec));
 // - the truncated lobe integral (PemLobe) with exponent s of the probe's texels inside
-//   `region`, at width x height.
+//   each region, at width x height (the normaliser is computed once for all).
 PemLevel pem_level0_cpu(const Image& probe, const TexelRect& region, uint32_t base_width);
 PemLevel pem_fast_level_cpu(const PemLevel& above, const PemLevelSpec& spec);
-PemLevel pem_exact_level_cpu(const Image& probe, const TexelRect& region, double exponent, uint32_t width,
-                             uint32_t height);
+std::vector<PemLevel> pem_exact_levels_cpu(const Image& probe, const std::vector<TexelRect>& regions,
+                                           double exponent, uint32_t width, uint32_t height);
 
 // Bilinear lookup of one level between texel centres (u wraps, v clamps, as
 // sample_bilinear); 0 where the level was not built.
