@@ -4,6 +4,7 @@ add_executable(pem_tests ${test_sources})
 target_link_libraries(pem_tests PRIVATE pem_renderer pem_api pem_warnings GTest::gtest pem_oiio)
 # Tests that read ../shared find it relative to the source tree.
 target_compile_definitions(pem_tests PRIVATE PEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(pem_tests PRIVATE ${CMAKE_DL_LIBS})
 gtest_discover_tests(pem_tests
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   PROPERTIES ENVIRONMENT "PEM_VALIDATION=1" TIMEOUT 300

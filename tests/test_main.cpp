@@ -1,3 +1,5 @@
+#include <dlfcn.h>
+
 #include <iostream>
 #include <string>
 
@@ -44,6 +46,12 @@ void GpuTest::TearDown() {
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
+  // The Vulkan loader unloads the layer and the driver with each instance, and the
+  // driver's static allocations would then look leaked to LeakSanitizer: their roots
+  // lived in the unmapped library. Kept mapped, they stay reachable. Where either
+  // library is absent this does nothing.
+  dlopen("libVkLayer_khronos_validation.so", RTLD_NOW | RTLD_NODELETE);
+  dlopen("libvulkan_lvp.so", RTLD_NOW | RTLD_NODELETE);
   const int result = RUN_ALL_TESTS();
   pem::testing::g_context.reset();
   return result;
