@@ -86,4 +86,20 @@ TEST_F(GpuTest, MissingProbeFileIsNotFoundNamingThePath) {
   EXPECT_NE(result.error().message.find("/nonexistent/probe.hdr"), std::string::npos);
 }
 
+TEST_F(GpuTest, SameRequestGivesByteIdenticalPng) {
+  pem::api::RenderRequest request;
+  request.width = 48;
+  request.height = 32;
+  pem::api::OutputOptions png;
+  png.format = pem::ImageFormat::Png;
+  auto a = pem::api::render(gpu(), request);
+  auto b = pem::api::render(gpu(), request);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->frame.pixels, b->frame.pixels);
+  auto pa = pem::api::encode_output(a->frame, png, request.background);
+  auto pb = pem::api::encode_output(b->frame, png, request.background);
+  ASSERT_TRUE(pa.ok() && pb.ok());
+  EXPECT_EQ(*pa, *pb);
+}
+
 }  // namespace
