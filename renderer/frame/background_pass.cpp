@@ -7,6 +7,7 @@
 
 #include "gpu/buffer.hpp"
 #include "gpu/compute_kernel.hpp"
+#include "gpu/push_constants.hpp"
 #include "shaders/background.comp.h"
 
 namespace pem {
@@ -20,22 +21,15 @@ struct BackgroundParams {
   float rotation[4];
 };
 
-void store(float (&dst)[4], const glm::dvec3& v, double w) {
-  dst[0] = float(v.x);
-  dst[1] = float(v.y);
-  dst[2] = float(v.z);
-  dst[3] = float(w);
-}
-
 }  // namespace
 
 Expected<Image> render_background(gpu::Context& ctx, const Image& probe, Degrees rotation, const CameraBasis& camera) {
   if (probe.empty() || probe.channels != 3)
     return make_error(ErrorCode::InvalidArgument, "background pass needs a non-empty RGB probe");
   BackgroundParams params{};
-  store(params.right, camera.right, camera.tan_half_x);
-  store(params.up, camera.up, camera.tan_half_y);
-  store(params.forward, camera.forward, 0.0);
+  gpu::store_vec4(params.right, camera.right, camera.tan_half_x);
+  gpu::store_vec4(params.up, camera.up, camera.tan_half_y);
+  gpu::store_vec4(params.forward, camera.forward, 0.0);
   params.size[0] = camera.width;
   params.size[1] = camera.height;
   params.size[2] = probe.width;

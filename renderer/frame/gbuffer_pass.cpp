@@ -6,6 +6,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "gpu/push_constants.hpp"
 #include "shaders/gbuffer.frag.h"
 #include "shaders/gbuffer.vert.h"
 
@@ -19,13 +20,6 @@ struct GBufferParams {
   float forward[4];
   uint32_t material[4];
 };
-
-void store(float (&dst)[4], const glm::dvec3& v, double w) {
-  dst[0] = float(v.x);
-  dst[1] = float(v.y);
-  dst[2] = float(v.z);
-  dst[3] = float(w);
-}
 
 // The near plane sits a small fraction of the way to the scene's far side: with reversed
 // depth this costs no precision, and geometry closer than it is clipped.
@@ -59,10 +53,10 @@ Expected<GBuffer> GBufferPass::render(const GpuMesh& mesh, const CameraBasis& ca
   PEM_TRY(targets, pipeline_.make_targets(camera.width, camera.height));
   g.targets = std::move(targets);
   GBufferParams base{};
-  store(base.eye, camera.position, 1.0);
-  store(base.right, camera.right, 1.0 / camera.tan_half_x);
-  store(base.up, camera.up, 1.0 / camera.tan_half_y);
-  store(base.forward, camera.forward, near_distance(mesh.bounds, camera.position));
+  gpu::store_vec4(base.eye, camera.position, 1.0);
+  gpu::store_vec4(base.right, camera.right, 1.0 / camera.tan_half_x);
+  gpu::store_vec4(base.up, camera.up, 1.0 / camera.tan_half_y);
+  gpu::store_vec4(base.forward, camera.forward, near_distance(mesh.bounds, camera.position));
   std::vector<GBufferParams> params(mesh.primitives.size(), base);
   std::vector<gpu::DrawRange> draws;
   for (size_t i = 0; i < mesh.primitives.size(); ++i) {

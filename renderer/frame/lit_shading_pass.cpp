@@ -9,6 +9,7 @@
 
 #include "gpu/buffer.hpp"
 #include "gpu/compute_kernel.hpp"
+#include "gpu/push_constants.hpp"
 #include "shaders/shade_lit.comp.h"
 
 namespace pem {
@@ -23,13 +24,6 @@ struct LitParams {
   uint32_t size[4];
   uint32_t counts[4];
 };
-
-void store(float (&dst)[4], const glm::dvec3& v, double w) {
-  dst[0] = float(v.x);
-  dst[1] = float(v.y);
-  dst[2] = float(v.z);
-  dst[3] = float(w);
-}
 
 template <class T>
 Expected<gpu::Buffer> upload(gpu::Context& ctx, const std::vector<T>& values) {
@@ -73,9 +67,9 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
   }
 
   LitParams params{};
-  store(params.eye, camera.position, 1.0);
-  store(params.right, camera.right, camera.tan_half_x);
-  store(params.up, camera.up, camera.tan_half_y);
+  gpu::store_vec4(params.eye, camera.position, 1.0);
+  gpu::store_vec4(params.right, camera.right, camera.tan_half_x);
+  gpu::store_vec4(params.up, camera.up, camera.tan_half_y);
   const double r = shading.rotation.value * std::numbers::pi / 180.0;
   params.shading[0] = float(shading.glossiness.value);
   params.shading[1] = float(t);

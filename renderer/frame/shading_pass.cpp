@@ -6,6 +6,7 @@
 
 #include "gpu/buffer.hpp"
 #include "gpu/compute_kernel.hpp"
+#include "gpu/push_constants.hpp"
 #include "shaders/shade_unshadowed.comp.h"
 
 namespace pem {
@@ -20,13 +21,6 @@ struct ShadeParams {
   uint32_t size[4];
   uint32_t levels[4];
 };
-
-void store(float (&dst)[4], const glm::dvec3& v, double w) {
-  dst[0] = float(v.x);
-  dst[1] = float(v.y);
-  dst[2] = float(v.z);
-  dst[3] = float(w);
-}
 
 Expected<gpu::Buffer> upload_floats(gpu::Context& ctx, const std::vector<float>& values) {
   PEM_TRY(buffer, gpu::Buffer::create(ctx, std::max<size_t>(values.size(), 4) * sizeof(float)));
@@ -57,9 +51,9 @@ Expected<Image> shade_unshadowed(gpu::Context& ctx, const GBuffer& gbuffer, cons
   const Image level_b = pem_level_image(*blend.upper);
 
   ShadeParams params{};
-  store(params.eye, camera.position, 1.0);
-  store(params.right, camera.right, camera.tan_half_x);
-  store(params.up, camera.up, camera.tan_half_y);
+  gpu::store_vec4(params.eye, camera.position, 1.0);
+  gpu::store_vec4(params.right, camera.right, camera.tan_half_x);
+  gpu::store_vec4(params.up, camera.up, camera.tan_half_y);
   const double r = shading.rotation.value * std::numbers::pi / 180.0;
   params.shading[0] = float(shading.glossiness.value);
   params.shading[1] = float(blend.t);

@@ -6,6 +6,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "gpu/push_constants.hpp"
 #include "gpu/raster_pipeline.hpp"
 #include "shaders/shadow.frag.h"
 #include "shaders/shadow.vert.h"
@@ -19,13 +20,6 @@ struct ShadowParams {
   float forward[4];
   float origin[4];
 };
-
-void store(float (&dst)[4], const glm::dvec3& v, double w) {
-  dst[0] = float(v.x);
-  dst[1] = float(v.y);
-  dst[2] = float(v.z);
-  dst[3] = float(w);
-}
 
 }  // namespace
 
@@ -82,10 +76,10 @@ Expected<ShadowMaps> render_shadow_maps(gpu::Context& ctx, const GpuMesh& mesh,
     const ShadowFrame f = fit_shadow_frame(mesh.bounds, toward_light[i]);
     maps.frames.push_back(f);
     ShadowParams params{};
-    store(params.right, f.right, 1.0 / f.half_width);
-    store(params.up, f.up, 1.0 / f.half_height);
-    store(params.forward, f.forward, 1.0 / f.depth_range);
-    store(params.origin, f.origin, 1.0);
+    gpu::store_vec4(params.right, f.right, 1.0 / f.half_width);
+    gpu::store_vec4(params.up, f.up, 1.0 / f.half_height);
+    gpu::store_vec4(params.forward, f.forward, 1.0 / f.depth_range);
+    gpu::store_vec4(params.origin, f.origin, 1.0);
     std::vector<gpu::DrawRange> draws;
     for (const Primitive& p : mesh.primitives) draws.push_back({p.first_index, p.index_count, gpu::push_bytes(params)});
     Status recorded = ok_status();
