@@ -39,10 +39,9 @@ Expected<Image> render_background(gpu::Context& ctx, const Image& probe, Degrees
   params.rotation[1] = float(std::sin(r));
 
   PEM_TRY(kernel, gpu::ComputeKernel::create(ctx, background_comp, 2, sizeof(BackgroundParams)));
-  PEM_TRY(texels, gpu::Buffer::create(ctx, probe.pixels.size() * sizeof(float)));
+  PEM_TRY(texels, gpu::upload_buffer(ctx, std::span<const float>(probe.pixels)));
   const size_t pixel_count = size_t(camera.width) * camera.height;
   PEM_TRY(frame, gpu::Buffer::create(ctx, pixel_count * 4 * sizeof(float)));
-  PEM_CHECK(texels.upload(std::span<const float>(probe.pixels)));
   PEM_TRY(arena, gpu::DescriptorArena::create(ctx, 1, 2));
 
   Status recorded = ok_status();

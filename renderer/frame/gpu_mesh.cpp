@@ -10,9 +10,7 @@ namespace {
 
 template <class T>
 Expected<gpu::Buffer> upload(gpu::Context& ctx, const std::vector<T>& values, VkBufferUsageFlags usage) {
-  PEM_TRY(buffer, gpu::Buffer::create(ctx, values.size() * sizeof(T), usage));
-  PEM_CHECK(buffer.upload(std::span<const T>(values)));
-  return buffer;
+  return gpu::upload_buffer(ctx, std::span<const T>(values), usage);
 }
 
 // Mirrors MaterialData in shaders/gbuffer.frag (std430).

@@ -25,13 +25,6 @@ struct LitParams {
   uint32_t counts[4];
 };
 
-template <class T>
-Expected<gpu::Buffer> upload(gpu::Context& ctx, const std::vector<T>& values) {
-  PEM_TRY(buffer, gpu::Buffer::create(ctx, std::max<size_t>(values.size() * sizeof(T), 16)));
-  PEM_CHECK(buffer.upload(std::span<const T>(values)));
-  return buffer;
-}
-
 // Appends a level's sparse texels; returns its (offset, width, height) and footprint rows.
 std::array<glm::uvec4, 2> pack_level(const PemLevel& level, std::vector<float>& texels) {
   const glm::uvec4 header(uint32_t(texels.size()), level.width, level.height, 0u);
@@ -89,10 +82,10 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
   PEM_TRY(position, gpu::Buffer::create(ctx, pixels * 16));
   PEM_TRY(normal, gpu::Buffer::create(ctx, pixels * 16));
   PEM_TRY(albedo, gpu::Buffer::create(ctx, pixels * 16));
-  PEM_TRY(frame_buffer, upload(ctx, frames));
-  PEM_TRY(pem_texels, upload(ctx, texels));
-  PEM_TRY(pem_table, upload(ctx, table));
-  PEM_TRY(probe_texels, upload(ctx, probe.pixels));
+  PEM_TRY(frame_buffer, gpu::upload_buffer(ctx, std::span<const glm::vec4>(frames)));
+  PEM_TRY(pem_texels, gpu::upload_buffer(ctx, std::span<const float>(texels)));
+  PEM_TRY(pem_table, gpu::upload_buffer(ctx, std::span<const glm::uvec4>(table)));
+  PEM_TRY(probe_texels, gpu::upload_buffer(ctx, std::span<const float>(probe.pixels)));
   PEM_TRY(out, gpu::Buffer::create(ctx, pixels * 16));
   PEM_TRY(arena, gpu::DescriptorArena::create(ctx, 1, 9));
   Status recorded = ok_status();

@@ -22,12 +22,6 @@ struct ShadeParams {
   uint32_t levels[4];
 };
 
-Expected<gpu::Buffer> upload_floats(gpu::Context& ctx, const std::vector<float>& values) {
-  PEM_TRY(buffer, gpu::Buffer::create(ctx, std::max<size_t>(values.size(), 4) * sizeof(float)));
-  PEM_CHECK(buffer.upload(std::span<const float>(values)));
-  return buffer;
-}
-
 }  // namespace
 
 Expected<LevelBlend> blend_levels(const PemStack& stack, Glossiness g) {
@@ -75,9 +69,9 @@ Expected<Image> shade_unshadowed(gpu::Context& ctx, const GBuffer& gbuffer, cons
   PEM_TRY(position, gpu::Buffer::create(ctx, pixels * 16));
   PEM_TRY(normal, gpu::Buffer::create(ctx, pixels * 16));
   PEM_TRY(albedo, gpu::Buffer::create(ctx, pixels * 16));
-  PEM_TRY(a, upload_floats(ctx, level_a.pixels));
-  PEM_TRY(b, upload_floats(ctx, level_b.pixels));
-  PEM_TRY(texels, upload_floats(ctx, probe.pixels));
+  PEM_TRY(a, gpu::upload_buffer(ctx, std::span<const float>(level_a.pixels)));
+  PEM_TRY(b, gpu::upload_buffer(ctx, std::span<const float>(level_b.pixels)));
+  PEM_TRY(texels, gpu::upload_buffer(ctx, std::span<const float>(probe.pixels)));
   PEM_TRY(frame, gpu::Buffer::create(ctx, pixels * 16));
   PEM_TRY(arena, gpu::DescriptorArena::create(ctx, 1, 7));
   Status recorded = ok_status();

@@ -1,6 +1,7 @@
 #pragma once
 // Device buffers with their memory, and the staging copies that move data between
 // host and device. On unified-memory devices (lavapipe) the staging step is skipped.
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -49,5 +50,15 @@ class Buffer {
   VkDeviceSize size_ = 0;
   void* mapped_ = nullptr;  // non-null when the memory is host-visible and coherent
 };
+
+// A new buffer holding `values`. Vulkan buffers cannot be empty, so no values still
+// give a small buffer, which shaders bound to it never read.
+template <class T>
+Expected<Buffer> upload_buffer(Context& ctx, std::span<const T> values,
+                               VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT) {
+  PEM_TRY(buffer, Buffer::create(ctx, std::max<VkDeviceSize>(values.size_bytes(), 16), usage));
+  PEM_CHECK(buffer.upload(values));
+  return buffer;
+}
 
 }  // namespace pem::gpu

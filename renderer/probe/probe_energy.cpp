@@ -37,10 +37,9 @@ Expected<RadiantEnergy> probe_energy_gpu(gpu::Context& ctx, const Image& probe) 
 
   PEM_TRY(rows_kernel, gpu::ComputeKernel::create(ctx, probe_energy_rows_comp, 2, sizeof(RowParams)));
   PEM_TRY(total_kernel, gpu::ComputeKernel::create(ctx, probe_energy_total_comp, 2, sizeof(TotalParams)));
-  PEM_TRY(texels, gpu::Buffer::create(ctx, probe.pixels.size() * sizeof(float)));
+  PEM_TRY(texels, gpu::upload_buffer(ctx, std::span<const float>(probe.pixels)));
   PEM_TRY(rows, gpu::Buffer::create(ctx, probe.height * 4 * sizeof(float)));
   PEM_TRY(total, gpu::Buffer::create(ctx, 4 * sizeof(float)));
-  PEM_CHECK(texels.upload(std::span<const float>(probe.pixels)));
   PEM_TRY(arena, gpu::DescriptorArena::create(ctx, 2, 4));
 
   Status recorded = ok_status();
