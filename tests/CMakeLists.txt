@@ -1,5 +1,5 @@
 include(GoogleTest)
-file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(pem_tests ${test_sources})
 target_link_libraries(pem_tests PRIVATE pem_renderer pem_api pem_warnings GTest::gtest pem_oiio)
 # Tests that read ../shared find it relative to the source tree.
