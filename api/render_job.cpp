@@ -8,8 +8,10 @@
 #include "frame/background_pass.hpp"
 #include "frame/gbuffer_pass.hpp"
 #include "frame/gpu_mesh.hpp"
+#include "frame/light_culling.hpp"
 #include "frame/lit_shading_pass.hpp"
 #include "frame/shading_pass.hpp"
+#include "shading/material_model.hpp"
 #include "frame/shadow_pass.hpp"
 #include "probe/equirect.hpp"
 #include "lighting/probe_lighting.hpp"
@@ -53,21 +55,57 @@ void apply_override(Scene& scene, MaterialOverride override) {
 uint32_t preset_lights(Quality q) { return q == Quality::Draft ? 8 : q == Quality::High ? 64 : 32; }
 uint32_t preset_shadow_map_size(Quality q) { return q == Quality::High ? 1024 : 512; }
 
-// A light's PEM adds nothing where it has no energy, so it gets neither stack lookups
-// nor a shadow map.
-ProbeLighting drop_dark_lights(ProbeLighting lighting) {
+Direction world_direction(const Direction& probe_direction, Degrees rotation) {
+  return world_to_probe(probe_direction, Degrees{-rotation.value});
+}
+
+// A light adds nothing where it has no energy or where no visible surface faces its
+// region (light_culling.hpp): it gets neither stack lookups nor a shadow map.
+ProbeLighting keep_contributing_lights(ProbeLighting lighting, const Image& positions, const Image& normals,
+                                       const glm::dvec3& eye, Degrees rotation) {
+  std::vector<LightCone> cones;
+  // Region radii run to texel centres; half a level-0 texel's diagonal and the fast
+  // filter's blur past a region's edge widen every cone a little.
+  const double margin = 2.0 * std::numbers::pi / std::max(1u, lighting.pems.params.base_width / 2);
+  for (const Light& l : lighting.lights.lights)
+    cones.push_back({world_direction(l.direction, rotation), l.angular_radius + margin});
+  const std::vector<bool> reaches = lights_reaching_surfaces(positions, normals, eye, cones);
   ProbeLighting kept;
   kept.lights.requested = lighting.lights.requested;
   kept.lights.note = lighting.lights.note;
   kept.pems.params = lighting.pems.params;
   for (size_t i = 0; i < lighting.lights.lights.size(); ++i) {
     const Light& l = lighting.lights.lights[i];
-    if (!(l.energy.x > 0 || l.energy.y > 0 || l.energy.z > 0)) continue;
+    if (!(l.energy.x > 0 || l.energy.y > 0 || l.energy.z > 0) || !reaches[i]) continue;
     kept.lights.lights.push_back(l);
     kept.pems.stacks.push_back(std::move(lighting.pems.stacks[i]));
   }
   kept.lights.produced = uint32_t(kept.lights.lights.size());
   return kept;
+}
+
+// The overrides (and a uniform glossiness) shade with the base colour only; otherwise the
+// materials' metallic-roughness model applies.
+SurfaceInputs surface_inputs(const RenderRequest& r) {
+  return r.material_override == MaterialOverride::None && !r.glossiness ? SurfaceInputs::MetallicRoughness
+                                                                        : SurfaceInputs::BaseColour;
+}
+
+struct GlossinessRange {
+  double min = 0.0, max = 0.0;
+};
+
+// The PEM levels a frame needs: the uniform g of the overrides, or g = 0 for the diffuse
+// term up to the glossiest specular term any material can reach (a roughness texture
+// scales the factor down to 0).
+GlossinessRange needed_glossiness(const Scene& scene, SurfaceInputs inputs, Glossiness uniform) {
+  if (inputs == SurfaceInputs::BaseColour) return {uniform.value, uniform.value};
+  GlossinessRange range;
+  for (const Material& m : scene.materials) {
+    const double least_rough = m.metallic_roughness_texture.valid() ? 0.0 : m.roughness_factor;
+    range.max = std::max(range.max, glossiness_from_roughness(least_rough).value);
+  }
+  return range;
 }
 
 Glossiness shading_glossiness(const RenderRequest& r) {
@@ -120,43 +158,49 @@ Expected<RenderResult> render(gpu::Context& ctx, const RenderRequest& request) {
   if (scene.triangle_count() > 0) {
     PEM_TRY(mesh, upload_mesh(ctx, scene));
     PEM_TRY(pass, GBufferPass::create(ctx));
-    PEM_TRY(gbuffer, pass.render(mesh, basis));
-    const Glossiness g = shading_glossiness(request);
-    const bool mirror = g.value >= 1.0;
-    ProbeLightingParams params;
-    // The mirror is not shadowed, and without shadows the whole probe's stack is the sum of
-    // every region's: one light suffices.
-    params.lights = mirror ? 1 : request.lights.value_or(preset_lights(request.quality));
-    params.pem.base_width = request.pem_width.value_or(256);
-    params.pem.filter = request.pem_filter.value_or(PemFilter::Fast);
-    params.pem.min_glossiness = params.pem.max_glossiness = g.value;
-    PEM_TRY(built, build_probe_lighting(ctx, probe.image, params));
-    UnshadowedShading shading;
-    shading.glossiness = g;
+    const SurfaceInputs inputs = surface_inputs(request);
+    PEM_TRY(gbuffer, pass.render(mesh, basis, inputs));
+    ShadingOptions shading;
+    shading.inputs = inputs;
+    shading.glossiness = shading_glossiness(request);
     shading.rotation = Degrees{request.probe_rotation_deg};
     shading.background = request.background == BackgroundMode::Probe         ? Background::Probe
                          : request.background == BackgroundMode::Transparent ? Background::Transparent
                                                                              : Background::Colour;
     shading.background_colour = request.background_colour;
+    const bool mirror = inputs == SurfaceInputs::BaseColour && shading.glossiness.value >= 1.0;
     if (mirror) {
-      PEM_TRY(frame, shade_unshadowed(ctx, gbuffer, basis, probe.image, built.pems.stacks.at(0), shading));
+      // The mirror reads the probe itself in r: no regions, stacks or shadows.
+      PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, probe.image, ProbeLighting{}, ShadowMaps{}, shading));
       result.frame = std::move(frame);
       result.notes.push_back("shading: mirror lookups in the probe, without visibility");
-    } else {
-      const ProbeLighting lighting = drop_dark_lights(std::move(built));
-      if (!lighting.lights.note.empty()) result.notes.push_back("lights: " + lighting.lights.note);
-      std::vector<glm::dvec3> toward;
-      for (const Light& l : lighting.lights.lights)
-        toward.push_back(world_to_probe(l.direction, Degrees{-request.probe_rotation_deg}));
-      const uint32_t map_size = request.shadow_map_size.value_or(preset_shadow_map_size(request.quality));
-      PEM_TRY(maps, render_shadow_maps(ctx, mesh, toward, map_size));
-      PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, probe.image, lighting, maps, shading));
-      result.frame = std::move(frame);
-      result.notes.push_back("shading: " + std::to_string(lighting.lights.lights.size()) +
-                             " lights with shadow maps of " + std::to_string(map_size) + "^2");
+      return result;
     }
-    if (request.material_override == MaterialOverride::None)
-      result.notes.push_back("materials: shaded as Lambertian with their base colour (the metallic-roughness model is not applied yet)");
+    ProbeLightingParams params;
+    params.lights = request.lights.value_or(preset_lights(request.quality));
+    params.pem.base_width = request.pem_width.value_or(256);
+    params.pem.filter = request.pem_filter.value_or(PemFilter::Fast);
+    const GlossinessRange range = needed_glossiness(scene, inputs, shading.glossiness);
+    params.pem.min_glossiness = range.min;
+    params.pem.max_glossiness = range.max;
+    PEM_TRY(built, build_probe_lighting(ctx, probe.image, params));
+    if (!built.lights.note.empty()) result.notes.push_back("lights: " + built.lights.note);
+    const size_t produced = built.lights.lights.size();
+    PEM_TRY(positions, download_target(gbuffer.targets.colors[0]));
+    PEM_TRY(normals, download_target(gbuffer.targets.colors[1]));
+    const ProbeLighting lighting =
+        keep_contributing_lights(std::move(built), positions, normals, basis.position, shading.rotation);
+    if (lighting.lights.lights.size() < produced)
+      result.notes.push_back("lights: " + std::to_string(produced - lighting.lights.lights.size()) + " of " +
+                             std::to_string(produced) + " add nothing to the visible surfaces and are skipped");
+    std::vector<glm::dvec3> toward;
+    for (const Light& l : lighting.lights.lights) toward.push_back(world_direction(l.direction, shading.rotation));
+    const uint32_t map_size = request.shadow_map_size.value_or(preset_shadow_map_size(request.quality));
+    PEM_TRY(maps, render_shadow_maps(ctx, mesh, toward, map_size, inputs));
+    PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, probe.image, lighting, maps, shading));
+    result.frame = std::move(frame);
+    result.notes.push_back("shading: " + std::to_string(lighting.lights.lights.size()) +
+                           " lights with shadow maps of " + std::to_string(map_size) + "^2");
     return result;
   }
 

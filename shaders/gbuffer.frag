@@ -1,49 +1,69 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Writes what shading needs per pixel: world position with coverage, the shading normal
-// flipped toward the viewer on back faces (spec/conventions.md), and the base colour.
+// flipped toward the viewer on back faces (spec/conventions.md), the base colour, and,
+// for the metallic-roughness model, metallic, roughness, unlit and emission. With the
+// model off (the material overrides) only the base colour and vertex normals count, and
+// every surface is opaque.
 layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
 layout(location = 2) in vec4 in_color;
 layout(location = 3) in vec2 in_uv0;
 layout(location = 4) in vec2 in_uv1;
+layout(location = 5) in vec4 in_tangent;
 
-struct MaterialData {
-  vec4 base_color;
-  vec4 params;         // metallic, roughness, alpha cutoff, alpha mode
-  ivec4 base_texture;  // x: texture index (-1 none), y: texcoord set
-  vec4 uv_row0;        // KHR_texture_transform, first two rows of the 3x3 matrix
-  vec4 uv_row1;
-};
-layout(std430, binding = 0) readonly buffer Materials { MaterialData materials[]; };
 layout(std430, binding = 1) readonly buffer Textures { uvec4 textures[]; };
 layout(std430, binding = 2) readonly buffer Texels { uint texels[]; };
 #include "texture_sampling.glsl"
+#include "material_data.glsl"
+layout(std430, binding = 0) readonly buffer Materials { MaterialData materials[]; };
 
 layout(push_constant) uniform Params {
   vec4 eye;
   vec4 right;
   vec4 up;
   vec4 forward;
-  uvec4 material;
+  uvec4 material;  // x: material index, y: 1 = the metallic-roughness model
 } params;
 
 layout(location = 0) out vec4 out_position;  // xyz world position, w coverage (1)
 layout(location = 1) out vec4 out_normal;    // xyz shading normal, w material index
 layout(location = 2) out vec4 out_albedo;    // rgb base colour, a alpha
+layout(location = 3) out vec4 out_surface;   // metallic, roughness, unlit, -
+layout(location = 4) out vec4 out_emission;  // rgb emitted radiance
+
+// The tangent-space normal map on the interpolated frame; n unchanged where the
+// primitive has no tangents or the frame degenerates.
+vec3 mapped_normal(MaterialData m, vec3 n) {
+  if (m.slots[kSlotNormal].ref.x < 0) return n;
+  vec3 t = in_tangent.xyz - n * dot(n, in_tangent.xyz);
+  if (dot(t, t) < 1e-12) return n;
+  t = normalize(t);
+  vec3 b = cross(n, t) * (in_tangent.w < 0.0 ? -1.0 : 1.0);
+  vec3 c = sample_slot(m.slots[kSlotNormal], in_uv0, in_uv1).xyz * 2.0 - 1.0;
+  c.xy *= m.emissive.w;
+  vec3 mapped = t * c.x + b * c.y + n * c.z;
+  return dot(mapped, mapped) > 0.0 ? normalize(mapped) : n;
+}
 
 void main() {
+  MaterialData m = materials[params.material.x];
+  bool model = params.material.y != 0u;
+  vec4 albedo = m.base_color * in_color * sample_slot(m.slots[kSlotBaseColor], in_uv0, in_uv1);
+  if (model && is_cut_out(m, albedo.a)) discard;
   vec3 n = in_normal;
   float len = length(n);
   n = len > 0.0 ? n / len : vec3(0.0, 1.0, 0.0);
+  if (model) n = mapped_normal(m, n);
   if (!gl_FrontFacing) n = -n;
-  MaterialData m = materials[params.material.x];
   out_position = vec4(in_position, 1.0);
   out_normal = vec4(n, float(params.material.x));
-  vec4 albedo = m.base_color * in_color;
-  if (m.base_texture.x >= 0) {
-    vec3 uv = vec3(m.base_texture.y == 1 ? in_uv1 : in_uv0, 1.0);
-    albedo *= sample_texture(uint(m.base_texture.x), vec2(dot(m.uv_row0.xyz, uv), dot(m.uv_row1.xyz, uv)));
-  }
   out_albedo = albedo;
+  out_surface = vec4(0.0, 1.0, 0.0, 0.0);
+  out_emission = vec4(0.0);
+  if (model) {
+    vec4 mr = sample_slot(m.slots[kSlotMetallicRoughness], in_uv0, in_uv1);
+    out_surface = vec4(clamp(m.params.x * mr.b, 0.0, 1.0), clamp(m.params.y * mr.g, 0.0, 1.0), float(m.flags.x), 0.0);
+    out_emission = vec4(m.emissive.rgb * sample_slot(m.slots[kSlotEmissive], in_uv0, in_uv1).rgb, 0.0);
+  }
 }

@@ -7,6 +7,7 @@ layout(location = 1) in vec3 in_normal;
 layout(location = 2) in vec4 in_color;
 layout(location = 3) in vec2 in_uv0;
 layout(location = 4) in vec2 in_uv1;
+layout(location = 5) in vec4 in_tangent;
 
 layout(push_constant) uniform Params {
   vec4 eye;      // xyz: camera position
@@ -21,6 +22,7 @@ layout(location = 1) out vec3 out_normal;
 layout(location = 2) out vec4 out_color;
 layout(location = 3) out vec2 out_uv0;
 layout(location = 4) out vec2 out_uv1;
+layout(location = 5) out vec4 out_tangent;
 
 void main() {
   vec3 d = in_position - params.eye.xyz;
@@ -31,4 +33,5 @@ void main() {
   out_color = in_color;
   out_uv0 = in_uv0;
   out_uv1 = in_uv1;
+  out_tangent = in_tangent;
 }

@@ -1,31 +1,41 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Shading with visibility: pixel = albedo x Σ_i VIS_i x PEM_i(r', g), with VIS_i from
-// light i's shadow map (3x3 percentage-closer filter, normal-offset bias) and PEM_i the
-// region's stack blended between the two levels around g. The mirror (g = 1) looks the
-// probe itself up. Uncovered pixels show the background.
+// Shading with visibility: each term is Σ_i VIS_i x PEM_i(r', g), VIS_i from light i's
+// shadow map (3x3 percentage-closer filter, normal-offset bias), PEM_i the region's stack
+// blended between the two built levels around g.
+// Mode 0, glTF metallic-roughness (shaders/material_model.glsl): baseColor (1 - metallic)
+//   x the g = 0 term around n, plus (F0 A + B) x the term at g(roughness) around r', plus
+//   emission; unlit materials show their base colour.
+// Mode 1, the overrides: albedo x the term at one uniform g; g = 1 is the mirror, the
+//   probe itself looked up in r, unshadowed.
+// Uncovered pixels show the background.
 layout(local_size_x = 8, local_size_y = 8) in;
 #include "camera.glsl"
 #include "equirect.glsl"
+#include "material_model.glsl"
 
 layout(std430, binding = 0) readonly buffer Position { vec4 position[]; };
 layout(std430, binding = 1) readonly buffer Normal { vec4 normal[]; };
 layout(std430, binding = 2) readonly buffer Albedo { vec4 albedo[]; };
-layout(std430, binding = 3) readonly buffer ShadowDepth { float shadow_depth[]; };
-layout(std430, binding = 4) readonly buffer ShadowFrames { vec4 shadow_frame[]; };  // 4 per light
-layout(std430, binding = 5) readonly buffer PemTexels { float pem[]; };
-layout(std430, binding = 6) readonly buffer PemTable { uvec4 pem_table[]; };  // 4 per light
-layout(std430, binding = 7) readonly buffer Probe { float probe[]; };
-layout(std430, binding = 8) writeonly buffer Frame { vec4 frame[]; };
+layout(std430, binding = 3) readonly buffer Surface { vec4 surface[]; };  // metallic, roughness, unlit
+layout(std430, binding = 4) readonly buffer Emission { vec4 emission[]; };
+layout(std430, binding = 5) readonly buffer ShadowDepth { float shadow_depth[]; };
+layout(std430, binding = 6) readonly buffer ShadowFrames { vec4 shadow_frame[]; };  // 4 per light
+layout(std430, binding = 7) readonly buffer PemTexels { float pem[]; };
+// Per light, per built level: (texel offset, width, height, -), footprint (x0, y0, w, h).
+layout(std430, binding = 8) readonly buffer PemTable { uvec4 pem_table[]; };
+layout(std430, binding = 9) readonly buffer LevelVariance { float level_variance[]; };  // per built level
+layout(std430, binding = 10) readonly buffer Probe { float probe[]; };
+layout(std430, binding = 11) writeonly buffer Frame { vec4 frame[]; };
 
 layout(push_constant) uniform Params {
   vec4 eye;
   vec4 right;       // camera right, w tan_half_x
   vec4 up;          // camera up, w tan_half_y
-  vec4 shading;     // g, blend t, cos R, sin R
+  vec4 shading;     // uniform g (mode 1), -, cos R, sin R
   vec4 background;  // rgb, w: 0 probe, 1 transparent, 2 colour
   uvec4 size;       // frame w, h; probe w, h
-  uvec4 counts;     // lights, shadow map size
+  uvec4 counts;     // lights, shadow map size, built levels, mode
 } params;
 
 vec3 probe_texel(uint x, uint y) {
@@ -50,11 +60,43 @@ vec3 pem_texel(uvec4 level, uvec4 fp, uint x, uint y) {
   return vec3(pem[i], pem[i + 1u], pem[i + 2u]);
 }
 
-vec3 pem_sample(uvec4 level, uvec4 fp, vec2 uv) {
+vec3 pem_sample(uint light, uint level_index, vec2 uv) {
+  uint row = (light * params.counts.z + level_index) * 2u;
+  uvec4 level = pem_table[row], fp = pem_table[row + 1u];
   Bilinear b = bilinear_taps(uv, level.y, level.z);
   vec3 top = mix(pem_texel(level, fp, b.x.x, b.y.x), pem_texel(level, fp, b.x.y, b.y.x), b.t.x);
   vec3 bottom = mix(pem_texel(level, fp, b.x.x, b.y.y), pem_texel(level, fp, b.x.y, b.y.y), b.t.x);
   return mix(top, bottom, b.t.y);
+}
+
+// The two built levels around g and the upper one's weight: pem_blend of
+// renderer/pem/pem_levels.cpp (L2-optimal for a point source between Gaussian blurs).
+struct Blend {
+  uint lower, upper;
+  float t;
+};
+
+Blend blend_for(float glossiness) {
+  uint n = params.counts.z;
+  float g = clamp(glossiness, 0.0, 1.0);
+  float v = (1.0 - g) / (3.0 - 2.0 * g);
+  if (v <= level_variance[0]) return Blend(0u, 0u, 0.0);
+  if (v >= level_variance[n - 1u]) return Blend(n - 1u, n - 1u, 0.0);
+  for (uint k = 0u; k + 1u < n; ++k) {
+    float va = level_variance[k], vb = level_variance[k + 1u];
+    if (v == vb) return Blend(k + 1u, k + 1u, 0.0);
+    if (v < vb) {
+      float aa = 0.5 / va, bb = 0.5 / vb, ab = 1.0 / (va + vb);
+      float t = (aa - ab - 1.0 / (va + v) + 1.0 / (vb + v)) / (aa + bb - 2.0 * ab);
+      return Blend(k, k + 1u, clamp(t, 0.0, 1.0));
+    }
+  }
+  return Blend(n - 1u, n - 1u, 0.0);
+}
+
+vec3 blended_sample(uint light, Blend b, vec2 uv) {
+  vec3 a = pem_sample(light, b.lower, uv);
+  return b.t > 0.0 ? mix(a, pem_sample(light, b.upper, uv), b.t) : a;
 }
 
 float visibility(uint light, vec3 p, vec3 n) {
@@ -78,6 +120,8 @@ float visibility(uint light, vec3 p, vec3 n) {
   return lit / 9.0;
 }
 
+vec2 lookup_uv(vec3 world_dir) { return direction_to_uv(world_to_probe(world_dir, params.shading.zw)); }
+
 void main() {
   uvec2 pixel = gl_GlobalInvocationID.xy;
   if (pixel.x >= params.size.x || pixel.y >= params.size.y) return;
@@ -91,22 +135,49 @@ void main() {
     return;
   }
   vec3 n = normalize(normal[i].xyz);
-  vec3 r = reflect(normalize(p.xyz - params.eye.xyz), n);
-  float g = params.shading.x;
-  if (g >= 1.0) {
-    frame[i] = vec4(albedo[i].rgb * probe_lookup(r), 1.0);
+  vec3 view = normalize(params.eye.xyz - p.xyz);
+  vec3 r = reflect(-view, n);
+  vec3 base = albedo[i].rgb;
+  uint lights = params.counts.x;
+
+  if (params.counts.w == 1u) {
+    float g = params.shading.x;
+    if (g >= 1.0) {
+      frame[i] = vec4(base * probe_lookup(r), 1.0);
+      return;
+    }
+    Blend b = blend_for(g);
+    vec2 uv = lookup_uv(normalize(n * (1.0 - g) + r * g));
+    vec3 sum = vec3(0.0);
+    for (uint light = 0u; light < lights; ++light) {
+      float vis = visibility(light, p.xyz, n);
+      if (vis > 0.0) sum += vis * blended_sample(light, b, uv);
+    }
+    frame[i] = vec4(base * sum, 1.0);
     return;
   }
-  vec2 uv = direction_to_uv(world_to_probe(normalize(n * (1.0 - g) + r * g), params.shading.zw));
-  vec3 sum = vec3(0.0);
-  for (uint light = 0u; light < params.counts.x; ++light) {
+
+  vec4 s = surface[i];
+  if (s.z != 0.0) {
+    frame[i] = vec4(base, 1.0);
+    return;
+  }
+  float metallic = s.x, roughness = s.y;
+  vec3 diffuse_weight = base * (1.0 - metallic);
+  vec2 ab = specular_albedo_terms(roughness, dot(n, view));
+  vec3 specular_weight = max(mix(vec3(kDielectricF0), base, metallic) * ab.x + ab.y, vec3(0.0));
+  float g = glossiness_from_roughness(roughness);
+  Blend lambert = blend_for(0.0);
+  Blend specular = blend_for(g);
+  vec2 uv_d = lookup_uv(n);
+  vec2 uv_s = lookup_uv(normalize(n * (1.0 - g) + r * g));
+  bool diffuse_on = any(greaterThan(diffuse_weight, vec3(0.0)));
+  vec3 diffuse = vec3(0.0), glossy = vec3(0.0);
+  for (uint light = 0u; light < lights; ++light) {
     float vis = visibility(light, p.xyz, n);
     if (vis == 0.0) continue;
-    uvec4 la = pem_table[light * 4u], fa = pem_table[light * 4u + 1u];
-    uvec4 lb = pem_table[light * 4u + 2u], fb = pem_table[light * 4u + 3u];
-    vec3 a = pem_sample(la, fa, uv);
-    vec3 b = params.shading.y > 0.0 ? pem_sample(lb, fb, uv) : a;
-    sum += vis * mix(a, b, params.shading.y);
+    if (diffuse_on) diffuse += vis * blended_sample(light, lambert, uv_d);
+    glossy += vis * blended_sample(light, specular, uv_s);
   }
-  frame[i] = vec4(albedo[i].rgb * sum, 1.0);
+  frame[i] = vec4(diffuse_weight * diffuse + specular_weight * glossy + emission[i].rgb, 1.0);
 }

@@ -1,3 +1,29 @@
 #version 450
-// Depth only: the rasteriser writes depth; there is no colour.
-void main() {}
+#extension GL_GOOGLE_include_directive : require
+// Depth only: the rasteriser writes depth. Where the material cuts its surface out (alpha
+// MASK, BLEND), the cut-out texels cast no shadow, as they show no surface to the camera.
+layout(location = 0) in vec4 in_color;
+layout(location = 1) in vec2 in_uv0;
+layout(location = 2) in vec2 in_uv1;
+
+layout(std430, binding = 1) readonly buffer Textures { uvec4 textures[]; };
+layout(std430, binding = 2) readonly buffer Texels { uint texels[]; };
+#include "texture_sampling.glsl"
+#include "material_data.glsl"
+layout(std430, binding = 0) readonly buffer Materials { MaterialData materials[]; };
+
+layout(push_constant) uniform Params {
+  vec4 right;
+  vec4 up;
+  vec4 forward;
+  vec4 origin;
+  uvec4 material;
+} params;
+
+void main() {
+  if (params.material.y == 0u) return;
+  MaterialData m = materials[params.material.x];
+  if (m.params.w == 0.0) return;
+  float alpha = m.base_color.a * in_color.a * sample_slot(m.slots[kSlotBaseColor], in_uv0, in_uv1).a;
+  if (is_cut_out(m, alpha)) discard;
+}

@@ -186,7 +186,7 @@ TEST(Cache, BytesNeverExceedTheBudget) {
   Cache cache(100);
   CountingBuild build;
   for (size_t i = 0; i < 200; ++i) {
-    const std::string key = "k" + std::to_string(i % 37);
+    const std::string key = std::string("k").append(std::to_string(i % 37));
     ASSERT_TRUE(cache.get_or_build(key, build.for_key(key, (i * 13) % 60 + 1)).ok());
     ASSERT_LE(cache.stats().bytes, 100u) << "after insert " << i;
   }

@@ -65,7 +65,7 @@ Shaded shade(pem::gpu::Context& ctx, const pem::Scene& scene, const pem::Image& 
   params.pem.min_glossiness = params.pem.max_glossiness = g.value;
   auto lighting = pem::build_probe_lighting(ctx, probe, params);
   EXPECT_TRUE(lighting.ok()) << lighting.error().message;
-  pem::UnshadowedShading shading;
+  pem::ShadingOptions shading;
   shading.glossiness = g;
   auto frame = pem::shade_unshadowed(ctx, *gbuffer, *basis, probe, lighting->pems.stacks[0], shading);
   EXPECT_TRUE(frame.ok()) << frame.error().message;

@@ -36,8 +36,8 @@ Expected<GBufferPass> GBufferPass::create(gpu::Context& ctx) {
   desc.vertex_spirv = gbuffer_vert;
   desc.fragment_spirv = gbuffer_frag;
   desc.vertex_attributes = {VK_FORMAT_R32G32B32_SFLOAT, VK_FORMAT_R32G32B32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT,
-                            VK_FORMAT_R32G32_SFLOAT, VK_FORMAT_R32G32_SFLOAT};
-  desc.color_formats = {VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT};
+                            VK_FORMAT_R32G32_SFLOAT, VK_FORMAT_R32G32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT};
+  desc.color_formats.assign(5, VK_FORMAT_R32G32B32A32_SFLOAT);
   desc.depth_format = VK_FORMAT_D32_SFLOAT;
   desc.push_constant_bytes = sizeof(GBufferParams);
   desc.storage_buffers = 3;
@@ -48,7 +48,7 @@ Expected<GBufferPass> GBufferPass::create(gpu::Context& ctx) {
   return pass;
 }
 
-Expected<GBuffer> GBufferPass::render(const GpuMesh& mesh, const CameraBasis& camera) const {
+Expected<GBuffer> GBufferPass::render(const GpuMesh& mesh, const CameraBasis& camera, SurfaceInputs inputs) const {
   GBuffer g;
   PEM_TRY(targets, pipeline_.make_targets(camera.width, camera.height));
   g.targets = std::move(targets);
@@ -61,11 +61,13 @@ Expected<GBuffer> GBufferPass::render(const GpuMesh& mesh, const CameraBasis& ca
   std::vector<gpu::DrawRange> draws;
   for (size_t i = 0; i < mesh.primitives.size(); ++i) {
     params[i].material[0] = mesh.primitives[i].material;
+    params[i].material[1] = inputs == SurfaceInputs::MetallicRoughness ? 1u : 0u;
     draws.push_back({mesh.primitives[i].first_index, mesh.primitives[i].index_count,
                      gpu::push_bytes(params[i])});
   }
   PEM_TRY(arena, gpu::DescriptorArena::create(*ctx_, 1, 3));
-  const std::array<const gpu::Buffer*, 5> vertex{&mesh.positions, &mesh.normals, &mesh.colors, &mesh.uv0, &mesh.uv1};
+  const std::array<const gpu::Buffer*, 6> vertex{&mesh.positions, &mesh.normals, &mesh.colors,
+                                                 &mesh.uv0,       &mesh.uv1,     &mesh.tangents};
   const std::array<const gpu::Buffer*, 3> storage{&mesh.materials, &mesh.textures, &mesh.texels};
   const float clear[4] = {0, 0, 0, 0};
   Status recorded = ok_status();

@@ -13,23 +13,40 @@ Expected<gpu::Buffer> upload(gpu::Context& ctx, const std::vector<T>& values, Vk
   return gpu::upload_buffer(ctx, std::span<const T>(values), usage);
 }
 
-// Mirrors MaterialData in shaders/gbuffer.frag (std430).
-struct MaterialData {
-  glm::vec4 base_color;
-  glm::vec4 params;
-  glm::ivec4 base_texture;
+// Mirrors TextureSlot and MaterialData in shaders/material_data.glsl (std430).
+struct TextureSlot {
+  glm::ivec4 ref;  // texture index (-1 none), texcoord set
   glm::vec4 uv_row0;
   glm::vec4 uv_row1;
 };
+
+struct MaterialData {
+  glm::vec4 base_color;
+  glm::vec4 params;    // metallic, roughness, alpha cutoff, alpha mode
+  glm::vec4 emissive;  // rgb, w: normal scale
+  glm::uvec4 flags;    // x: unlit
+  TextureSlot slots[4];  // base colour, metallic-roughness, normal, emissive
+};
+
+TextureSlot texture_slot(const TextureRef& ref) {
+  TextureSlot s;
+  s.ref = {ref.texture, int32_t(ref.texcoord), 0, 0};
+  const glm::mat3& t = ref.uv_transform;  // column-major: t[column][row]
+  s.uv_row0 = {t[0][0], t[1][0], t[2][0], 0.0f};
+  s.uv_row1 = {t[0][1], t[1][1], t[2][1], 0.0f};
+  return s;
+}
 
 MaterialData material_data(const Material& m) {
   MaterialData d;
   d.base_color = m.base_color_factor;
   d.params = {m.metallic_factor, m.roughness_factor, m.alpha_cutoff, float(int(m.alpha_mode))};
-  d.base_texture = {m.base_color_texture.texture, int32_t(m.base_color_texture.texcoord), 0, 0};
-  const glm::mat3& t = m.base_color_texture.uv_transform;  // column-major: t[column][row]
-  d.uv_row0 = {t[0][0], t[1][0], t[2][0], 0.0f};
-  d.uv_row1 = {t[0][1], t[1][1], t[2][1], 0.0f};
+  d.emissive = {m.emissive_factor, m.normal_scale};
+  d.flags = {m.unlit ? 1u : 0u, 0u, 0u, 0u};
+  d.slots[0] = texture_slot(m.base_color_texture);
+  d.slots[1] = texture_slot(m.metallic_roughness_texture);
+  d.slots[2] = texture_slot(m.normal_texture);
+  d.slots[3] = texture_slot(m.emissive_texture);
   return d;
 }
 
@@ -54,6 +71,10 @@ Expected<GpuMesh> upload_mesh(gpu::Context& ctx, const Scene& scene) {
   PEM_TRY(positions, upload(ctx, scene.positions, vertex));
   PEM_TRY(normals, upload(ctx, scene.normals, vertex));
   PEM_TRY(colors, upload(ctx, scene.colors, vertex));
+  PEM_TRY(tangents, upload(ctx, scene.tangents.size() == scene.positions.size()
+                                    ? scene.tangents
+                                    : std::vector<glm::vec4>(scene.positions.size(), glm::vec4(0.0f)),
+                           vertex));
   PEM_TRY(uv0, upload(ctx, scene.uv0, vertex));
   PEM_TRY(uv1, upload(ctx, scene.uv1.empty() ? scene.uv0 : scene.uv1, vertex));
   PEM_TRY(indices, upload(ctx, scene.indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT));
@@ -77,6 +98,7 @@ Expected<GpuMesh> upload_mesh(gpu::Context& ctx, const Scene& scene) {
   mesh.positions = std::move(positions);
   mesh.normals = std::move(normals);
   mesh.colors = std::move(colors);
+  mesh.tangents = std::move(tangents);
   mesh.uv0 = std::move(uv0);
   mesh.uv1 = std::move(uv1);
   mesh.textures = std::move(table_buffer);

@@ -11,9 +11,9 @@
 namespace pem {
 
 struct GpuMesh {
-  gpu::Buffer positions, normals, colors, uv0, uv1;
+  gpu::Buffer positions, normals, colors, tangents, uv0, uv1;
   gpu::Buffer indices;
-  gpu::Buffer materials;  // MaterialData of shaders/gbuffer.frag, one per scene material
+  gpu::Buffer materials;  // MaterialData of shaders/material_data.glsl, one per scene material
   gpu::Buffer textures;   // per texture: texel offset, width, height, sampling flags
   gpu::Buffer texels;     // every texture's RGBA8 texels, one uint each
   std::vector<Primitive> primitives;

@@ -37,20 +37,33 @@ std::array<glm::uvec4, 2> pack_level(const PemLevel& level, std::vector<float>& 
 }  // namespace
 
 Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const CameraBasis& camera, const Image& probe,
-                          const ProbeLighting& lighting, const ShadowMaps& maps, const UnshadowedShading& shading) {
+                          const ProbeLighting& lighting, const ShadowMaps& maps, const ShadingOptions& shading) {
   const auto& stacks = lighting.pems.stacks;
   if (stacks.size() != maps.frames.size())
     return make_error(ErrorCode::Internal, "shade_lit needs one shadow map per light");
 
+  // Every stack has the same built levels (one set of build parameters); the shader blends
+  // between them per pixel, so it gets all of them and their blend variances.
+  std::vector<float> variance;
+  std::vector<size_t> built;
+  if (!stacks.empty())
+    for (size_t k = 0; k < stacks[0].levels.size(); ++k)
+      if (stacks[0].levels[k].built()) {
+        built.push_back(k);
+        variance.push_back(float(pem_blend_variance(stacks[0].levels[k].glossiness, stacks[0].levels[k].height)));
+      }
+  if (!stacks.empty() && built.empty()) return make_error(ErrorCode::Internal, "the PEM stacks have no built level");
+  if (variance.empty()) variance.push_back(0.0f);
   std::vector<float> texels;
   std::vector<glm::uvec4> table;
-  double t = 0.0;
-  for (const PemStack& stack : stacks) {
-    PEM_TRY(blend, blend_levels(stack, shading.glossiness));
-    t = blend.t;
-    for (const PemLevel* level : {blend.lower, blend.upper})
-      for (const glm::uvec4& row : pack_level(*level, texels)) table.push_back(row);
-  }
+  for (const PemStack& stack : stacks)
+    for (size_t k : built) {
+      if (k >= stack.levels.size() || !stack.levels[k].built())
+        return make_error(ErrorCode::Internal, "the PEM stacks differ in their built levels");
+      for (const glm::uvec4& row : pack_level(stack.levels[k], texels)) table.push_back(row);
+    }
+  if (texels.empty()) texels.push_back(0.0f);
+  if (table.empty()) table.emplace_back(0u);
   std::vector<glm::vec4> frames;
   for (const ShadowFrame& f : maps.frames) {
     frames.emplace_back(glm::vec3(f.right), float(1.0 / f.half_width));
@@ -58,6 +71,7 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
     frames.emplace_back(glm::vec3(f.forward), float(1.0 / f.depth_range));
     frames.emplace_back(glm::vec3(f.origin), 1.0f);
   }
+  if (frames.empty()) frames.emplace_back(0.0f);
 
   LitParams params{};
   gpu::store_vec4(params.eye, camera.position, 1.0);
@@ -65,7 +79,6 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
   gpu::store_vec4(params.up, camera.up, camera.tan_half_y);
   const double r = shading.rotation.value * std::numbers::pi / 180.0;
   params.shading[0] = float(shading.glossiness.value);
-  params.shading[1] = float(t);
   params.shading[2] = float(std::cos(r));
   params.shading[3] = float(std::sin(r));
   for (int c = 0; c < 3; ++c) params.background[c] = shading.background_colour[size_t(c)];
@@ -76,25 +89,37 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
   params.size[3] = probe.height;
   params.counts[0] = uint32_t(stacks.size());
   params.counts[1] = maps.size;
+  params.counts[2] = uint32_t(built.size());
+  params.counts[3] = shading.inputs == SurfaceInputs::MetallicRoughness ? 0u : 1u;
 
+  constexpr uint32_t kBindings = 12;
   const size_t pixels = size_t(camera.width) * camera.height;
-  PEM_TRY(kernel, gpu::ComputeKernel::create(ctx, shade_lit_comp, 9, sizeof(LitParams)));
-  PEM_TRY(position, gpu::Buffer::create(ctx, pixels * 16));
-  PEM_TRY(normal, gpu::Buffer::create(ctx, pixels * 16));
-  PEM_TRY(albedo, gpu::Buffer::create(ctx, pixels * 16));
+  PEM_TRY(kernel, gpu::ComputeKernel::create(ctx, shade_lit_comp, kBindings, sizeof(LitParams)));
+  std::array<gpu::Buffer, 5> targets;
+  for (gpu::Buffer& target : targets) {
+    PEM_TRY(buffer, gpu::Buffer::create(ctx, pixels * 16));
+    target = std::move(buffer);
+  }
   PEM_TRY(frame_buffer, gpu::upload_buffer(ctx, std::span<const glm::vec4>(frames)));
   PEM_TRY(pem_texels, gpu::upload_buffer(ctx, std::span<const float>(texels)));
   PEM_TRY(pem_table, gpu::upload_buffer(ctx, std::span<const glm::uvec4>(table)));
+  PEM_TRY(variances, gpu::upload_buffer(ctx, std::span<const float>(variance)));
   PEM_TRY(probe_texels, gpu::upload_buffer(ctx, std::span<const float>(probe.pixels)));
   PEM_TRY(out, gpu::Buffer::create(ctx, pixels * 16));
-  PEM_TRY(arena, gpu::DescriptorArena::create(ctx, 1, 9));
+  // A frame without lights (the mirror) still binds a depth buffer.
+  gpu::Buffer no_maps;
+  if (maps.depths.handle() == VK_NULL_HANDLE) {
+    PEM_TRY(placeholder, gpu::Buffer::create(ctx, 16));
+    no_maps = std::move(placeholder);
+  }
+  const gpu::Buffer& depths = maps.depths.handle() == VK_NULL_HANDLE ? no_maps : maps.depths;
+  PEM_TRY(arena, gpu::DescriptorArena::create(ctx, 1, kBindings));
   Status recorded = ok_status();
   PEM_CHECK(ctx.submit_and_wait([&](VkCommandBuffer cmd) {
-    gbuffer.targets.colors[0].record_copy_to(cmd, position.handle());
-    gbuffer.targets.colors[1].record_copy_to(cmd, normal.handle());
-    gbuffer.targets.colors[2].record_copy_to(cmd, albedo.handle());
-    const std::array<const gpu::Buffer*, 9> bindings{&position,  &normal,    &albedo,       &maps.depths, &frame_buffer,
-                                                      &pem_texels, &pem_table, &probe_texels, &out};
+    for (size_t t = 0; t < targets.size(); ++t) gbuffer.targets.colors[t].record_copy_to(cmd, targets[t].handle());
+    const std::array<const gpu::Buffer*, kBindings> bindings{
+        &targets[0], &targets[1], &targets[2],   &targets[3], &targets[4],   &depths,
+        &frame_buffer, &pem_texels, &pem_table, &variances,  &probe_texels, &out};
     recorded = kernel.record(cmd, arena, bindings, gpu::push_bytes(params), (camera.width + 7) / 8,
                              (camera.height + 7) / 8);
   }));

@@ -1,5 +1,6 @@
 #pragma once
-// Shading with soft visibility per light: pixel = albedo x Σ_i VIS_i x PEM_i(r', g).
+// Shading with visibility per light: each material term is Σ_i VIS_i x PEM_i(r', g), for
+// the metallic-roughness model (shading/material_model.hpp) or the overrides' uniform g.
 #include "core/expected.hpp"
 #include "frame/camera.hpp"
 #include "frame/gbuffer_pass.hpp"
@@ -12,9 +13,9 @@
 namespace pem {
 
 // `maps` holds one shadow map per light of `lighting`, in order (none for no lights:
-// covered pixels are then black). `shading` as for
-// shade_unshadowed; the mirror (g = 1) is not shadowed.
+// covered pixels are then black, or their emission). The stacks must hold the levels for
+// every g the G-buffer's materials need; the overrides' mirror (g = 1) is not shadowed.
 Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const CameraBasis& camera, const Image& probe,
-                          const ProbeLighting& lighting, const ShadowMaps& maps, const UnshadowedShading& shading);
+                          const ProbeLighting& lighting, const ShadowMaps& maps, const ShadingOptions& shading);
 
 }  // namespace pem

@@ -38,7 +38,7 @@ Expected<LevelBlend> blend_levels(const PemStack& stack, Glossiness g) {
 }
 
 Expected<Image> shade_unshadowed(gpu::Context& ctx, const GBuffer& gbuffer, const CameraBasis& camera,
-                                 const Image& probe, const PemStack& whole_probe, const UnshadowedShading& shading) {
+                                 const Image& probe, const PemStack& whole_probe, const ShadingOptions& shading) {
   if (probe.empty() || probe.channels != 3) return make_error(ErrorCode::InvalidArgument, "shading needs an RGB probe");
   PEM_TRY(blend, blend_levels(whole_probe, shading.glossiness));
   const Image level_a = pem_level_image(*blend.lower);

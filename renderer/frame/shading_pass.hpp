@@ -17,7 +17,10 @@ namespace pem {
 
 enum class Background { Probe, Transparent, Colour };
 
-struct UnshadowedShading {
+struct ShadingOptions {
+  // BaseColour (the overrides): albedo x the term at `glossiness`. MetallicRoughness: the
+  // model of shading/material_model.hpp; `glossiness` is then unused.
+  SurfaceInputs inputs = SurfaceInputs::BaseColour;
   Glossiness glossiness{0.0};
   Degrees rotation{0.0};
   Background background = Background::Probe;
@@ -34,6 +37,6 @@ Expected<LevelBlend> blend_levels(const PemStack& stack, Glossiness g);
 
 // `probe`: the RGB probe at full resolution (mirror lookups and the background).
 Expected<Image> shade_unshadowed(gpu::Context& ctx, const GBuffer& gbuffer, const CameraBasis& camera,
-                                 const Image& probe, const PemStack& whole_probe, const UnshadowedShading& shading);
+                                 const Image& probe, const PemStack& whole_probe, const ShadingOptions& shading);
 
 }  // namespace pem

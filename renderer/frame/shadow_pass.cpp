@@ -19,6 +19,7 @@ struct ShadowParams {
   float up[4];
   float forward[4];
   float origin[4];
+  uint32_t material[4];
 };
 
 }  // namespace
@@ -51,7 +52,8 @@ ShadowFrame fit_shadow_frame(const Bounds& bounds, const glm::dvec3& toward_ligh
 }
 
 Expected<ShadowMaps> render_shadow_maps(gpu::Context& ctx, const GpuMesh& mesh,
-                                        const std::vector<glm::dvec3>& toward_light, uint32_t size) {
+                                        const std::vector<glm::dvec3>& toward_light, uint32_t size,
+                                        SurfaceInputs inputs) {
   ShadowMaps maps;
   maps.size = size;
   const size_t count = std::max<size_t>(toward_light.size(), 1);
@@ -62,15 +64,18 @@ Expected<ShadowMaps> render_shadow_maps(gpu::Context& ctx, const GpuMesh& mesh,
   gpu::RasterPipelineDesc desc;
   desc.vertex_spirv = shadow_vert;
   desc.fragment_spirv = shadow_frag;
-  desc.vertex_attributes = {VK_FORMAT_R32G32B32_SFLOAT};
+  desc.vertex_attributes = {VK_FORMAT_R32G32B32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32_SFLOAT,
+                            VK_FORMAT_R32G32_SFLOAT};
   desc.depth_format = VK_FORMAT_D32_SFLOAT;
   desc.depth_compare = VK_COMPARE_OP_LESS;
   desc.push_constant_bytes = sizeof(ShadowParams);
+  desc.storage_buffers = 3;
   PEM_TRY(pipeline, gpu::RasterPipeline::create(ctx, desc));
   PEM_TRY(targets, pipeline.make_targets(size, size));
-  PEM_TRY(arena, gpu::DescriptorArena::create(ctx, 1, 1));
+  PEM_TRY(arena, gpu::DescriptorArena::create(ctx, 1, 3));
 
-  const std::array<const gpu::Buffer*, 1> vertex{&mesh.positions};
+  const std::array<const gpu::Buffer*, 4> vertex{&mesh.positions, &mesh.colors, &mesh.uv0, &mesh.uv1};
+  const std::array<const gpu::Buffer*, 3> storage{&mesh.materials, &mesh.textures, &mesh.texels};
   const float clear[4] = {0, 0, 0, 0};
   for (size_t i = 0; i < toward_light.size(); ++i) {
     const ShadowFrame f = fit_shadow_frame(mesh.bounds, toward_light[i]);
@@ -80,12 +85,17 @@ Expected<ShadowMaps> render_shadow_maps(gpu::Context& ctx, const GpuMesh& mesh,
     gpu::store_vec4(params.up, f.up, 1.0 / f.half_height);
     gpu::store_vec4(params.forward, f.forward, 1.0 / f.depth_range);
     gpu::store_vec4(params.origin, f.origin, 1.0);
+    std::vector<ShadowParams> per_draw(mesh.primitives.size(), params);
     std::vector<gpu::DrawRange> draws;
-    for (const Primitive& p : mesh.primitives) draws.push_back({p.first_index, p.index_count, gpu::push_bytes(params)});
+    for (size_t d = 0; d < mesh.primitives.size(); ++d) {
+      per_draw[d].material[0] = mesh.primitives[d].material;
+      per_draw[d].material[1] = inputs == SurfaceInputs::MetallicRoughness ? 1u : 0u;
+      draws.push_back({mesh.primitives[d].first_index, mesh.primitives[d].index_count, gpu::push_bytes(per_draw[d])});
+    }
     Status recorded = ok_status();
     const VkDeviceSize offset = VkDeviceSize(i) * size * size * sizeof(float);
     PEM_CHECK(ctx.submit_and_wait([&](VkCommandBuffer cmd) {
-      recorded = pipeline.record(cmd, arena, targets, vertex, mesh.indices, {}, draws, clear, 1.0f);
+      recorded = pipeline.record(cmd, arena, targets, vertex, mesh.indices, storage, draws, clear, 1.0f);
       if (recorded.ok()) targets.depth.record_copy_to(cmd, maps.depths.handle(), offset);
     }));
     PEM_CHECK(recorded);

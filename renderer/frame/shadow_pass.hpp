@@ -8,6 +8,7 @@
 #include <glm/vec3.hpp>
 
 #include "core/expected.hpp"
+#include "frame/gbuffer_pass.hpp"
 #include "frame/gpu_mesh.hpp"
 #include "gpu/buffer.hpp"
 #include "gpu/context.hpp"
@@ -31,8 +32,10 @@ struct ShadowMaps {
   gpu::Buffer depths;                // every map's depths, map after map, row 0 first
 };
 
-// Renders one map per entry of `toward_light`.
+// Renders one map per entry of `toward_light`. With the metallic-roughness inputs, alpha
+// cut-outs cast no shadow (the overrides make every surface opaque).
 Expected<ShadowMaps> render_shadow_maps(gpu::Context& ctx, const GpuMesh& mesh,
-                                        const std::vector<glm::dvec3>& toward_light, uint32_t size);
+                                        const std::vector<glm::dvec3>& toward_light, uint32_t size,
+                                        SurfaceInputs inputs = SurfaceInputs::BaseColour);
 
 }  // namespace pem
