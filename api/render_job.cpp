@@ -14,6 +14,7 @@
 #include "shading/material_model.hpp"
 #include "frame/shadow_pass.hpp"
 #include "probe/equirect.hpp"
+#include "probe/light_spread.hpp"
 #include "lighting/probe_lighting.hpp"
 #include "scene/default_scene.hpp"
 #include "scene/gltf_import.hpp"
@@ -197,6 +198,7 @@ Expected<RenderResult> render(gpu::Context& ctx, const RenderRequest& request) {
     for (const Light& l : lighting.lights.lights) toward.push_back(world_direction(l.direction, shading.rotation));
     const uint32_t map_size = request.shadow_map_size.value_or(preset_shadow_map_size(request.quality));
     PEM_TRY(maps, render_shadow_maps(ctx, mesh, toward, map_size, inputs));
+    maps.spread = radiance_weighted_spreads(probe.image, lighting.lights.lights);
     PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, probe.image, lighting, maps, shading));
     result.frame = std::move(frame);
     result.notes.push_back("shading: " + std::to_string(lighting.lights.lights.size()) +

@@ -31,6 +31,7 @@ layout(location = 1) out vec4 out_normal;    // xyz shading normal, w material i
 layout(location = 2) out vec4 out_albedo;    // rgb base colour, a alpha
 layout(location = 3) out vec4 out_surface;   // metallic, roughness, unlit, -
 layout(location = 4) out vec4 out_emission;  // rgb emitted radiance
+layout(location = 5) out vec4 out_face;      // xyz the triangle's own normal, viewer side
 
 // The tangent-space normal map on the interpolated frame; n unchanged where the
 // primitive has no tangents or the frame degenerates.
@@ -56,6 +57,12 @@ void main() {
   n = len > 0.0 ? n / len : vec3(0.0, 1.0, 0.0);
   if (model) n = mapped_normal(m, n);
   if (!gl_FrontFacing) n = -n;
+  // Positions interpolate linearly over the triangle, so their screen derivatives span its
+  // plane: shadow lookups extrapolate depth on it, where shading normals would bend.
+  vec3 face = cross(dFdx(in_position), dFdy(in_position));
+  float face_len = length(face);
+  face = face_len > 0.0 ? face / face_len : n;
+  out_face = vec4(dot(face, n) < 0.0 ? -face : face, 0.0);
   out_position = vec4(in_position, 1.0);
   out_normal = vec4(n, float(params.material.x));
   out_albedo = albedo;

@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Shading with visibility: each term is Σ_i VIS_i x PEM_i(r', g), VIS_i from light i's
-// shadow map (3x3 percentage-closer filter, normal-offset bias), PEM_i the region's stack
+// shadow map (a soft, radiance-weighted percentage-closer filter), PEM_i the region's stack
 // blended between the two built levels around g.
 // Mode 0, glTF metallic-roughness (shaders/material_model.glsl): baseColor (1 - metallic)
 //   x the g = 0 term around n, plus (F0 A + B) x the term at g(roughness) around r', plus
@@ -19,14 +19,16 @@ layout(std430, binding = 1) readonly buffer Normal { vec4 normal[]; };
 layout(std430, binding = 2) readonly buffer Albedo { vec4 albedo[]; };
 layout(std430, binding = 3) readonly buffer Surface { vec4 surface[]; };  // metallic, roughness, unlit
 layout(std430, binding = 4) readonly buffer Emission { vec4 emission[]; };
-layout(std430, binding = 5) readonly buffer ShadowDepth { float shadow_depth[]; };
-layout(std430, binding = 6) readonly buffer ShadowFrames { vec4 shadow_frame[]; };  // 4 per light
-layout(std430, binding = 7) readonly buffer PemTexels { float pem[]; };
+layout(std430, binding = 5) readonly buffer Face { vec4 face[]; };  // the triangle's normal
+layout(std430, binding = 6) readonly buffer ShadowDepth { float shadow_depth[]; };
+// Per light: right, up, forward (xyz, w: 1 / half extent), origin, (spread, -, -, -).
+layout(std430, binding = 7) readonly buffer ShadowFrames { vec4 shadow_frame[]; };
+layout(std430, binding = 8) readonly buffer PemTexels { float pem[]; };
 // Per light, per built level: (texel offset, width, height, -), footprint (x0, y0, w, h).
-layout(std430, binding = 8) readonly buffer PemTable { uvec4 pem_table[]; };
-layout(std430, binding = 9) readonly buffer LevelVariance { float level_variance[]; };  // per built level
-layout(std430, binding = 10) readonly buffer Probe { float probe[]; };
-layout(std430, binding = 11) writeonly buffer Frame { vec4 frame[]; };
+layout(std430, binding = 9) readonly buffer PemTable { uvec4 pem_table[]; };
+layout(std430, binding = 10) readonly buffer LevelVariance { float level_variance[]; };  // per built level
+layout(std430, binding = 11) readonly buffer Probe { float probe[]; };
+layout(std430, binding = 12) writeonly buffer Frame { vec4 frame[]; };
 
 layout(push_constant) uniform Params {
   vec4 eye;
@@ -99,25 +101,87 @@ vec3 blended_sample(uint light, Blend b, vec2 uv) {
   return b.t > 0.0 ? mix(a, pem_sample(light, b.upper, uv), b.t) : a;
 }
 
-float visibility(uint light, vec3 p, vec3 n) {
-  vec4 r = shadow_frame[light * 4u], u = shadow_frame[light * 4u + 1u];
-  vec4 f = shadow_frame[light * 4u + 2u], o = shadow_frame[light * 4u + 3u];
-  uint size = params.counts.y;
-  // Offset along the normal by about two shadow texels: no acne, and at every scene scale.
-  float texel_world = 2.0 / (r.w * float(size));
-  vec3 q = p + n * (2.0 * texel_world);
-  vec3 d = q - o.xyz;
-  vec2 s = vec2(dot(d, r.xyz) * r.w, dot(d, u.xyz) * u.w);
-  float depth = dot(d, f.xyz) * f.w;
-  vec2 texel = (vec2(s.x, s.y) * 0.5 + 0.5) * float(size) - 0.5;
-  float lit = 0.0;
-  for (int dy = -1; dy <= 1; ++dy)
-    for (int dx = -1; dx <= 1; ++dx) {
-      ivec2 t = clamp(ivec2(floor(texel + 0.5)) + ivec2(dx, dy), ivec2(0), ivec2(int(size) - 1));
-      float blocker = shadow_depth[light * size * size + uint(t.y) * size + uint(t.x)];
-      lit += depth <= blocker + 1e-5 ? 1.0 : 0.0;
+// Taps of a 2D Gaussian of unit variance per axis: golden-angle spiral, radii at the
+// Rayleigh quantiles; the outermost sits at kOuterTap.
+const uint kShadowTaps = 12u;
+const float kOuterTap = 2.5231;
+// The widest filter, in shadow-map texels: wider penumbrae are filtered at this width.
+const float kMaxPenumbraTexels = 32.0;
+
+vec2 gaussian_tap(uint i, float turn) {
+  float r = sqrt(-2.0 * log(1.0 - (float(i) + 0.5) / float(kShadowTaps)));
+  float a = float(i) * 2.39996323 + turn;
+  return r * vec2(cos(a), sin(a));
+}
+
+struct ShadowLookup {
+  uint base;      // first depth of the light's map
+  int size;
+  vec2 s;         // the receiver in map texels (texel centres at integers)
+  float z;        // its world distance from the map's near face
+  vec2 slope;     // receiver-plane depth change per texel
+  float range;    // world depth of the map's [0, 1]
+  float bias;     // world
+};
+
+// The blocker depth (world) at texel offset o, and the receiver plane's depth there: the
+// comparison extrapolates the receiver to the tap's texel centre, so a flat receiver
+// never shadows itself at any filter width and no offset moves the shadow.
+bool tap_lit(ShadowLookup q, vec2 o, out float blocker) {
+  ivec2 t = clamp(ivec2(floor(q.s + o + 0.5)), ivec2(0), ivec2(q.size - 1));
+  blocker = shadow_depth[q.base + uint(t.y * q.size + t.x)] * q.range;
+  return q.z + dot(q.slope, vec2(t) - q.s) <= blocker + q.bias;
+}
+
+// VIS_i: the fraction of the light's region seen from p, as a percentage-closer filter
+// whose width follows the region's radiance-weighted spread and the blocker's distance
+// (PCSS). A region without spread (one texel) casts a hard shadow, filtered 2x2.
+float visibility(uint light, vec3 p, vec3 n) {  // n: the triangle's normal
+  vec4 r = shadow_frame[light * 5u], u = shadow_frame[light * 5u + 1u];
+  vec4 f = shadow_frame[light * 5u + 2u], o = shadow_frame[light * 5u + 3u];
+  float spread = shadow_frame[light * 5u + 4u].x;  // radians, RMS over both axes
+  ShadowLookup q;
+  q.size = int(params.counts.y);
+  q.base = light * params.counts.y * params.counts.y;
+  vec2 texel = 2.0 / (vec2(r.w, u.w) * float(q.size));  // world size of a texel
+  // One texel off the surface along its own normal clears the creases between triangles,
+  // where the tangent plane of one facet cuts through its neighbour.
+  vec3 d = p + n * max(texel.x, texel.y) - o.xyz;
+  q.s = (vec2(dot(d, r.xyz) * r.w, dot(d, u.xyz) * u.w) * 0.5 + 0.5) * float(q.size) - 0.5;
+  q.z = dot(d, f.xyz);
+  q.range = 1.0 / f.w;
+  float nf = dot(n, f.xyz);
+  nf = abs(nf) < 0.05 ? (nf < 0.0 ? -0.05 : 0.05) : nf;
+  q.slope = -vec2(dot(n, r.xyz), dot(n, u.xyz)) / nf * texel;
+  q.bias = 1e-5 * q.range + 0.1 * max(texel.x, texel.y) + 0.05 * (abs(q.slope.x) + abs(q.slope.y));
+  float blocker;
+  float sigma = spread * 0.70710678;  // per axis
+  if (sigma == 0.0) {
+    vec2 base = floor(q.s);
+    vec2 w = q.s - base;
+    float lit = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      vec2 c = vec2(k & 1, k >> 1);
+      float wk = (c.x == 1.0 ? w.x : 1.0 - w.x) * (c.y == 1.0 ? w.y : 1.0 - w.y);
+      lit += tap_lit(q, base + c - q.s, blocker) ? wk : 0.0;
     }
-  return lit / 9.0;
+    return lit;
+  }
+  // Blockers can be anywhere between p and the near face: search the widest footprint.
+  float world_texel = max(texel.x, texel.y);
+  float search = min(tan(min(kOuterTap * sigma, 1.4)) * q.z / world_texel, kMaxPenumbraTexels);
+  float sum = 0.0, count = 0.0;
+  for (uint i = 0u; i < kShadowTaps; ++i)
+    if (!tap_lit(q, gaussian_tap(i, 0.0) * (search / kOuterTap), blocker)) {
+      sum += blocker;
+      count += 1.0;
+    }
+  if (count == 0.0) return 1.0;
+  float distance = max(q.z - sum / count, 0.0);
+  float width = min(tan(min(sigma, 1.4)) * distance / world_texel, kMaxPenumbraTexels / kOuterTap);
+  float lit = 0.0;
+  for (uint i = 0u; i < kShadowTaps; ++i) lit += tap_lit(q, gaussian_tap(i, 1.3) * width, blocker) ? 1.0 : 0.0;
+  return lit / float(kShadowTaps);
 }
 
 vec2 lookup_uv(vec3 world_dir) { return direction_to_uv(world_to_probe(world_dir, params.shading.zw)); }
@@ -135,6 +199,7 @@ void main() {
     return;
   }
   vec3 n = normalize(normal[i].xyz);
+  vec3 face_normal = face[i].xyz;
   vec3 view = normalize(params.eye.xyz - p.xyz);
   vec3 r = reflect(-view, n);
   vec3 base = albedo[i].rgb;
@@ -150,7 +215,7 @@ void main() {
     vec2 uv = lookup_uv(normalize(n * (1.0 - g) + r * g));
     vec3 sum = vec3(0.0);
     for (uint light = 0u; light < lights; ++light) {
-      float vis = visibility(light, p.xyz, n);
+      float vis = visibility(light, p.xyz, face_normal);
       if (vis > 0.0) sum += vis * blended_sample(light, b, uv);
     }
     frame[i] = vec4(base * sum, 1.0);
@@ -174,7 +239,7 @@ void main() {
   bool diffuse_on = any(greaterThan(diffuse_weight, vec3(0.0)));
   vec3 diffuse = vec3(0.0), glossy = vec3(0.0);
   for (uint light = 0u; light < lights; ++light) {
-    float vis = visibility(light, p.xyz, n);
+    float vis = visibility(light, p.xyz, face_normal);
     if (vis == 0.0) continue;
     if (diffuse_on) diffuse += vis * blended_sample(light, lambert, uv_d);
     glossy += vis * blended_sample(light, specular, uv_s);

@@ -37,7 +37,7 @@ Expected<GBufferPass> GBufferPass::create(gpu::Context& ctx) {
   desc.fragment_spirv = gbuffer_frag;
   desc.vertex_attributes = {VK_FORMAT_R32G32B32_SFLOAT, VK_FORMAT_R32G32B32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT,
                             VK_FORMAT_R32G32_SFLOAT, VK_FORMAT_R32G32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT};
-  desc.color_formats.assign(5, VK_FORMAT_R32G32B32A32_SFLOAT);
+  desc.color_formats.assign(6, VK_FORMAT_R32G32B32A32_SFLOAT);
   desc.depth_format = VK_FORMAT_D32_SFLOAT;
   desc.push_constant_bytes = sizeof(GBufferParams);
   desc.storage_buffers = 3;

@@ -13,7 +13,7 @@ namespace pem {
 
 struct GBuffer {
   // colors[0] position + coverage, [1] shading normal + material index, [2] base colour +
-  // alpha, [3] metallic, roughness, unlit, [4] emission.
+  // alpha, [3] metallic, roughness, unlit, [4] emission, [5] the triangle's normal.
   gpu::RasterTargets targets;
 };
 

@@ -65,11 +65,13 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
   if (texels.empty()) texels.push_back(0.0f);
   if (table.empty()) table.emplace_back(0u);
   std::vector<glm::vec4> frames;
-  for (const ShadowFrame& f : maps.frames) {
+  for (size_t i = 0; i < maps.frames.size(); ++i) {
+    const ShadowFrame& f = maps.frames[i];
     frames.emplace_back(glm::vec3(f.right), float(1.0 / f.half_width));
     frames.emplace_back(glm::vec3(f.up), float(1.0 / f.half_height));
     frames.emplace_back(glm::vec3(f.forward), float(1.0 / f.depth_range));
     frames.emplace_back(glm::vec3(f.origin), 1.0f);
+    frames.emplace_back(i < maps.spread.size() ? float(maps.spread[i]) : 0.0f, 0.0f, 0.0f, 0.0f);
   }
   if (frames.empty()) frames.emplace_back(0.0f);
 
@@ -92,10 +94,10 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
   params.counts[2] = uint32_t(built.size());
   params.counts[3] = shading.inputs == SurfaceInputs::MetallicRoughness ? 0u : 1u;
 
-  constexpr uint32_t kBindings = 12;
+  constexpr uint32_t kBindings = 13;
   const size_t pixels = size_t(camera.width) * camera.height;
   PEM_TRY(kernel, gpu::ComputeKernel::create(ctx, shade_lit_comp, kBindings, sizeof(LitParams)));
-  std::array<gpu::Buffer, 5> targets;
+  std::array<gpu::Buffer, 6> targets;
   for (gpu::Buffer& target : targets) {
     PEM_TRY(buffer, gpu::Buffer::create(ctx, pixels * 16));
     target = std::move(buffer);
@@ -118,8 +120,8 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
   PEM_CHECK(ctx.submit_and_wait([&](VkCommandBuffer cmd) {
     for (size_t t = 0; t < targets.size(); ++t) gbuffer.targets.colors[t].record_copy_to(cmd, targets[t].handle());
     const std::array<const gpu::Buffer*, kBindings> bindings{
-        &targets[0], &targets[1], &targets[2],   &targets[3], &targets[4],   &depths,
-        &frame_buffer, &pem_texels, &pem_table, &variances,  &probe_texels, &out};
+        &targets[0], &targets[1], &targets[2], &targets[3],  &targets[4],   &targets[5], &depths,
+        &frame_buffer, &pem_texels, &pem_table, &variances, &probe_texels, &out};
     recorded = kernel.record(cmd, arena, bindings, gpu::push_bytes(params), (camera.width + 7) / 8,
                              (camera.height + 7) / 8);
   }));

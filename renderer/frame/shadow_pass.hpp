@@ -29,6 +29,9 @@ ShadowFrame fit_shadow_frame(const Bounds& bounds, const glm::dvec3& toward_ligh
 struct ShadowMaps {
   uint32_t size = 0;                 // each map is size x size
   std::vector<ShadowFrame> frames;   // one per map
+  // Per map, the radiance-weighted angular spread of its light (radians, probe/light_spread.hpp):
+  // the width of its soft shadow. Absent: hard shadows.
+  std::vector<double> spread;
   gpu::Buffer depths;                // every map's depths, map after map, row 0 first
 };
 
