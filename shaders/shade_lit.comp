@@ -24,11 +24,12 @@ layout(std430, binding = 6) readonly buffer ShadowDepth { float shadow_depth[]; 
 // Per light: right, up, forward (xyz, w: 1 / half extent), origin, (spread, -, -, -).
 layout(std430, binding = 7) readonly buffer ShadowFrames { vec4 shadow_frame[]; };
 layout(std430, binding = 8) readonly buffer PemTexels { float pem[]; };
-// Per light, per built level: (texel offset, width, height, -), footprint (x0, y0, w, h).
+// Per light, per built level: (texel offset, width, height, -), footprint (x0, y0, w, h),
+// the means of the top and bottom rows (float bits; w = 1: blend toward them at the poles).
 layout(std430, binding = 9) readonly buffer PemTable { uvec4 pem_table[]; };
 layout(std430, binding = 10) readonly buffer LevelVariance { float level_variance[]; };  // per built level
 layout(std430, binding = 11) readonly buffer Probe { float probe[]; };
-layout(std430, binding = 12) writeonly buffer Frame { vec4 frame[]; };
+layout(std430, binding = 12) buffer Frame { vec4 frame[]; };
 
 layout(push_constant) uniform Params {
   vec4 eye;
@@ -38,6 +39,9 @@ layout(push_constant) uniform Params {
   vec4 background;  // rgb, w: 0 probe, 1 transparent, 2 colour
   uvec4 size;       // frame w, h; probe w, h
   uvec4 counts;     // lights, shadow map size, built levels, mode
+  // The lights whose maps this dispatch has (first, count): maps come in buffers that fit
+  // the device's storage range; z = 1: add to the frame the earlier dispatches wrote.
+  uvec4 batch;
 } params;
 
 vec3 probe_texel(uint x, uint y) {
@@ -62,13 +66,20 @@ vec3 pem_texel(uvec4 level, uvec4 fp, uint x, uint y) {
   return vec3(pem[i], pem[i + 1u], pem[i + 2u]);
 }
 
+// Bilinear between texel centres; past a polar row's centres the lookup blends toward the
+// row's mean, reached at the pole, where the azimuth means nothing (pem_level_sample).
 vec3 pem_sample(uint light, uint level_index, vec2 uv) {
-  uint row = (light * params.counts.z + level_index) * 2u;
+  uint row = (light * params.counts.z + level_index) * 4u;
   uvec4 level = pem_table[row], fp = pem_table[row + 1u];
   Bilinear b = bilinear_taps(uv, level.y, level.z);
   vec3 top = mix(pem_texel(level, fp, b.x.x, b.y.x), pem_texel(level, fp, b.x.y, b.y.x), b.t.x);
   vec3 bottom = mix(pem_texel(level, fp, b.x.x, b.y.y), pem_texel(level, fp, b.x.y, b.y.y), b.t.x);
-  return mix(top, bottom, b.t.y);
+  vec3 v = mix(top, bottom, b.t.y);
+  float fy = uv.y * float(level.z) - 0.5;
+  float past = max(-fy, fy - float(level.z - 1u));
+  uvec4 pole = pem_table[row + (fy < 0.0 ? 2u : 3u)];
+  if (past <= 0.0 || pole.w == 0u) return v;
+  return mix(v, uintBitsToFloat(pole.xyz), min(2.0 * past, 1.0));
 }
 
 // The two built levels around g and the upper one's weight: pem_blend of
@@ -142,7 +153,7 @@ float visibility(uint light, vec3 p, vec3 n) {  // n: the triangle's normal
   float spread = shadow_frame[light * 5u + 4u].x;  // radians, RMS over both axes
   ShadowLookup q;
   q.size = int(params.counts.y);
-  q.base = light * params.counts.y * params.counts.y;
+  q.base = (light - params.batch.x) * params.counts.y * params.counts.y;
   vec2 texel = 2.0 / (vec2(r.w, u.w) * float(q.size));  // world size of a texel
   // One texel off the surface along its own normal clears the creases between triangles,
   // where the tangent plane of one facet cuts through its neighbour.
@@ -191,6 +202,8 @@ void main() {
   if (pixel.x >= params.size.x || pixel.y >= params.size.y) return;
   uint i = pixel.y * params.size.x + pixel.x;
   vec4 p = position[i];
+  bool adding = params.batch.z == 1u;
+  if (adding && (p.w == 0.0 || surface[i].z != 0.0 || (params.counts.w == 1u && params.shading.x >= 1.0))) return;
   if (p.w == 0.0) {
     vec3 bg = params.background.w == 2.0 ? params.background.rgb : vec3(0.0);
     if (params.background.w == 0.0)
@@ -203,7 +216,7 @@ void main() {
   vec3 view = normalize(params.eye.xyz - p.xyz);
   vec3 r = reflect(-view, n);
   vec3 base = albedo[i].rgb;
-  uint lights = params.counts.x;
+  uint first = params.batch.x, end = params.batch.x + params.batch.y;
 
   if (params.counts.w == 1u) {
     float g = params.shading.x;
@@ -214,11 +227,11 @@ void main() {
     Blend b = blend_for(g);
     vec2 uv = lookup_uv(normalize(n * (1.0 - g) + r * g));
     vec3 sum = vec3(0.0);
-    for (uint light = 0u; light < lights; ++light) {
+    for (uint light = first; light < end; ++light) {
       float vis = visibility(light, p.xyz, face_normal);
       if (vis > 0.0) sum += vis * blended_sample(light, b, uv);
     }
-    frame[i] = vec4(base * sum, 1.0);
+    frame[i] = adding ? frame[i] + vec4(base * sum, 0.0) : vec4(base * sum, 1.0);
     return;
   }
 
@@ -238,11 +251,12 @@ void main() {
   vec2 uv_s = lookup_uv(normalize(n * (1.0 - g) + r * g));
   bool diffuse_on = any(greaterThan(diffuse_weight, vec3(0.0)));
   vec3 diffuse = vec3(0.0), glossy = vec3(0.0);
-  for (uint light = 0u; light < lights; ++light) {
+  for (uint light = first; light < end; ++light) {
     float vis = visibility(light, p.xyz, face_normal);
     if (vis == 0.0) continue;
     if (diffuse_on) diffuse += vis * blended_sample(light, lambert, uv_d);
     glossy += vis * blended_sample(light, specular, uv_s);
   }
-  frame[i] = vec4(diffuse_weight * diffuse + specular_weight * glossy + emission[i].rgb, 1.0);
+  vec3 lit = diffuse_weight * diffuse + specular_weight * glossy;
+  frame[i] = adding ? frame[i] + vec4(lit, 0.0) : vec4(lit + emission[i].rgb, 1.0);
 }

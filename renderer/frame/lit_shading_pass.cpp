@@ -1,6 +1,8 @@
 #include "frame/lit_shading_pass.hpp"
 
+#include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -23,15 +25,30 @@ struct LitParams {
   float background[4];
   uint32_t size[4];
   uint32_t counts[4];
+  uint32_t batch[4];
 };
 
-// Appends a level's sparse texels; returns its (offset, width, height) and footprint rows.
-std::array<glm::uvec4, 2> pack_level(const PemLevel& level, std::vector<float>& texels) {
+// The mean of a level's row as float bits: lookups past the row's centres blend toward it
+// at the pole, as pem_level_sample does.
+glm::uvec4 row_mean_bits(const PemLevel& level, uint32_t row) {
+  glm::dvec3 sum(0.0);
+  for (uint32_t x = 0; x < level.width; ++x) sum += level.texel(x, row);
+  const glm::vec3 mean(sum / double(level.width));
+  return {std::bit_cast<uint32_t>(mean.x), std::bit_cast<uint32_t>(mean.y), std::bit_cast<uint32_t>(mean.z), 0u};
+}
+
+// Appends a level's sparse texels; returns its rows of the table: (offset, width, height),
+// footprint, and the means of its top and bottom rows (w = 1: blend toward them at the
+// poles; the mirror level keeps the plain bilinear lookup, as pem_level_sample does).
+std::array<glm::uvec4, 4> pack_level(const PemLevel& level, std::vector<float>& texels) {
   const glm::uvec4 header(uint32_t(texels.size()), level.width, level.height, 0u);
   texels.insert(texels.end(), level.rgb.begin(), level.rgb.end());
   const TexelRect& fp = level.footprint;
-  const glm::uvec4 footprint(fp.x0, fp.y0, level.built() ? fp.x1 - fp.x0 : 0u, level.built() ? fp.y1 - fp.y0 : 0u);
-  return {header, footprint};
+  const glm::uvec4 footprint(fp.x0, fp.y0, fp.x1 - fp.x0, fp.y1 - fp.y0);
+  const uint32_t pole_blend = level.glossiness < 1.0 ? 1u : 0u;
+  glm::uvec4 top = row_mean_bits(level, 0), bottom = row_mean_bits(level, level.height - 1);
+  top.w = bottom.w = pole_blend;
+  return {header, footprint, top, bottom};
 }
 
 }  // namespace
@@ -110,20 +127,28 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
   PEM_TRY(out, gpu::Buffer::create(ctx, pixels * 16));
   // A frame without lights (the mirror) still binds a depth buffer.
   gpu::Buffer no_maps;
-  if (maps.depths.handle() == VK_NULL_HANDLE) {
+  if (maps.depths.empty()) {
     PEM_TRY(placeholder, gpu::Buffer::create(ctx, 16));
     no_maps = std::move(placeholder);
   }
-  const gpu::Buffer& depths = maps.depths.handle() == VK_NULL_HANDLE ? no_maps : maps.depths;
-  PEM_TRY(arena, gpu::DescriptorArena::create(ctx, 1, kBindings));
+  // One dispatch per buffer of shadow maps; each after the first adds its lights' terms.
+  const uint32_t batches = std::max<uint32_t>(uint32_t(maps.depths.size()), 1);
+  PEM_TRY(arena, gpu::DescriptorArena::create(ctx, batches, kBindings));
   Status recorded = ok_status();
   PEM_CHECK(ctx.submit_and_wait([&](VkCommandBuffer cmd) {
     for (size_t t = 0; t < targets.size(); ++t) gbuffer.targets.colors[t].record_copy_to(cmd, targets[t].handle());
-    const std::array<const gpu::Buffer*, kBindings> bindings{
-        &targets[0], &targets[1], &targets[2], &targets[3],  &targets[4],   &targets[5], &depths,
-        &frame_buffer, &pem_texels, &pem_table, &variances, &probe_texels, &out};
-    recorded = kernel.record(cmd, arena, bindings, gpu::push_bytes(params), (camera.width + 7) / 8,
-                             (camera.height + 7) / 8);
+    for (uint32_t b = 0; b < batches && recorded.ok(); ++b) {
+      const gpu::Buffer& depths = maps.depths.empty() ? no_maps : maps.depths[b];
+      LitParams batch = params;
+      batch.batch[0] = b * maps.maps_per_buffer;
+      batch.batch[1] = std::min(params.counts[0] - std::min(params.counts[0], batch.batch[0]), maps.maps_per_buffer);
+      batch.batch[2] = b > 0 ? 1u : 0u;
+      const std::array<const gpu::Buffer*, kBindings> bindings{
+          &targets[0],   &targets[1], &targets[2], &targets[3], &targets[4],   &targets[5], &depths,
+          &frame_buffer, &pem_texels, &pem_table,  &variances,  &probe_texels, &out};
+      recorded = kernel.record(cmd, arena, bindings, gpu::push_bytes(batch), (camera.width + 7) / 8,
+                               (camera.height + 7) / 8);
+    }
   }));
   PEM_CHECK(recorded);
   Image image = Image::make(camera.width, camera.height, 4);

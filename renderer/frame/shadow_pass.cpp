@@ -56,9 +56,15 @@ Expected<ShadowMaps> render_shadow_maps(gpu::Context& ctx, const GpuMesh& mesh,
                                         SurfaceInputs inputs) {
   ShadowMaps maps;
   maps.size = size;
-  const size_t count = std::max<size_t>(toward_light.size(), 1);
-  PEM_TRY(depths, gpu::Buffer::create(ctx, count * size * size * sizeof(float)));
-  maps.depths = std::move(depths);
+  const VkDeviceSize map_bytes = VkDeviceSize(size) * size * sizeof(float);
+  if (map_bytes > ctx.info().max_storage_buffer_range)
+    return make_error(ErrorCode::LimitExceeded, "a shadow map of " + std::to_string(size) + "^2 exceeds the device's storage-buffer range");
+  maps.maps_per_buffer = uint32_t(std::min<VkDeviceSize>(ctx.info().max_storage_buffer_range / map_bytes, 1u << 16));
+  for (size_t first = 0; first < std::max<size_t>(toward_light.size(), 1); first += maps.maps_per_buffer) {
+    const size_t count = std::clamp<size_t>(toward_light.size() - std::min(first, toward_light.size()), 1, maps.maps_per_buffer);
+    PEM_TRY(depths, gpu::Buffer::create(ctx, count * map_bytes));
+    maps.depths.push_back(std::move(depths));
+  }
   if (toward_light.empty()) return maps;
 
   gpu::RasterPipelineDesc desc;
@@ -93,10 +99,11 @@ Expected<ShadowMaps> render_shadow_maps(gpu::Context& ctx, const GpuMesh& mesh,
       draws.push_back({mesh.primitives[d].first_index, mesh.primitives[d].index_count, gpu::push_bytes(per_draw[d])});
     }
     Status recorded = ok_status();
-    const VkDeviceSize offset = VkDeviceSize(i) * size * size * sizeof(float);
+    const gpu::Buffer& target = maps.depths[i / maps.maps_per_buffer];
+    const VkDeviceSize offset = VkDeviceSize(i % maps.maps_per_buffer) * map_bytes;
     PEM_CHECK(ctx.submit_and_wait([&](VkCommandBuffer cmd) {
       recorded = pipeline.record(cmd, arena, targets, vertex, mesh.indices, storage, draws, clear, 1.0f);
-      if (recorded.ok()) targets.depth.record_copy_to(cmd, maps.depths.handle(), offset);
+      if (recorded.ok()) targets.depth.record_copy_to(cmd, target.handle(), offset);
     }));
     PEM_CHECK(recorded);
   }

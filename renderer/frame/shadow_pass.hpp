@@ -32,7 +32,10 @@ struct ShadowMaps {
   // Per map, the radiance-weighted angular spread of its light (radians, probe/light_spread.hpp):
   // the width of its soft shadow. Absent: hard shadows.
   std::vector<double> spread;
-  gpu::Buffer depths;                // every map's depths, map after map, row 0 first
+  // Every map's depths, map after map, row 0 first, in buffers of `maps_per_buffer` maps
+  // each, so no buffer exceeds the device's storage-buffer range.
+  std::vector<gpu::Buffer> depths;
+  uint32_t maps_per_buffer = 1;
 };
 
 // Renders one map per entry of `toward_light`. With the metallic-roughness inputs, alpha

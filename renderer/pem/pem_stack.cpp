@@ -234,6 +234,13 @@ Status validate_pem_inputs(const Image& probe, const std::vector<Light>& lights,
   PEM_TRY(layout, pem_layout(params.base_width));
   (void)layout;
   const uint32_t base = std::min(params.base_width, probe.width);
+  // A probe narrower than the base width becomes the base itself: its width must be a valid
+  // base too, or the builders would meet a failed layout the caller never asked for.
+  if (base < params.base_width && !pem_layout(base).ok())
+    return make_error(ErrorCode::InvalidArgument,
+                      "probe is " + std::to_string(probe.width) + "x" + std::to_string(probe.height) +
+                          ": narrower than the PEM base width " + std::to_string(params.base_width) +
+                          ", so its width is the base, and a PEM base width must be a power of two >= 8");
   if (probe.width % base != 0)
     return make_error(ErrorCode::InvalidArgument, "probe width " + std::to_string(probe.width) +
                                                       " is not a multiple of the PEM base width " + std::to_string(base));
@@ -347,8 +354,22 @@ std::vector<PemLevel> pem_exact_levels_cpu(const Image& probe, const std::vector
 
 glm::dvec3 pem_level_sample(const PemLevel& level, const Direction& r) {
   if (!level.built()) return glm::dvec3(0.0);
-  return bilinear(level.width, level.height, [&](uint32_t x, uint32_t y) { return level.texel(x, y); },
-                  direction_to_uv(r));
+  const glm::dvec2 uv = direction_to_uv(r);
+  const glm::dvec3 v =
+      bilinear(level.width, level.height, [&](uint32_t x, uint32_t y) { return level.texel(x, y); }, uv);
+  // Past the centres of a polar row v clamps, so the row would be read at the direction's
+  // azimuth all the way to the pole, where the azimuth is arbitrary (atan2 of signed zeros:
+  // a normal of exactly +Y jumped by 7 % on a sunny probe's Lambert level). Blending toward
+  // the row's mean, reached at the pole, makes the lookup continuous there. The mirror level
+  // keeps the conventions' plain bilinear lookup, so that g -> 1 tends to the mirror exactly.
+  const double fy = uv.y * level.height - 0.5;
+  const double past = std::max(-fy, fy - double(level.height - 1));  // in [0, 0.5] past the row's centres
+  if (!(past > 0.0) || level.glossiness >= 1.0) return v;
+  const uint32_t row = fy < 0.0 ? 0 : level.height - 1;
+  glm::dvec3 mean(0.0);
+  for (uint32_t x = 0; x < level.width; ++x) mean += level.texel(x, row);
+  const double t = 2.0 * past;
+  return (1.0 - t) * v + t * mean / double(level.width);
 }
 
 glm::dvec3 pem_lookup(const PemStack& stack, const Direction& r, Glossiness g) {

@@ -49,8 +49,9 @@ struct PemSet {
 };
 
 // The checks both builders make. `probe`: RGB or RGBA, width = 2 x height, width a multiple
-// of min(base_width, width); `lights`: non-empty rectangles inside the probe (normally the
-// median-cut partition); glossiness range within [0, 1]. Errors: InvalidArgument.
+// of min(base_width, width) and, where narrower than base_width, a valid base width itself;
+// `lights`: non-empty rectangles inside the probe (normally the median-cut partition);
+// glossiness range within [0, 1]. Errors: InvalidArgument.
 Status validate_pem_inputs(const Image& probe, const std::vector<Light>& lights, const PemBuildParams& params);
 // The parameters as a build uses them: base_width = min(base_width, probe width).
 PemBuildParams pem_effective_params(const Image& probe, const PemBuildParams& params);
@@ -72,7 +73,8 @@ std::vector<PemLevel> pem_exact_levels_cpu(const Image& probe, const std::vector
                                            double exponent, uint32_t width, uint32_t height);
 
 // Bilinear lookup of one level between texel centres (u wraps, v clamps, as
-// sample_bilinear); 0 where the level was not built.
+// sample_bilinear), except that between a polar row's centres and the pole it blends
+// linearly toward the row's mean, so the pole has one value; 0 where the level was not built.
 glm::dvec3 pem_level_sample(const PemLevel& level, const Direction& r);
 // The stack's radiance for lookup direction r (unit, probe space) at glossiness g: bilinear
 // within the two built levels around g, blended with pem_blend's weight.
