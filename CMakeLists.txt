@@ -42,6 +42,7 @@ include(cmake/shaders.cmake)
 
 add_subdirectory(shaders)
 add_subdirectory(renderer)
+add_subdirectory(reference)
 add_subdirectory(api)
 add_subdirectory(cli)
 add_subdirectory(server)

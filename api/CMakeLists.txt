@@ -2,4 +2,4 @@
 file(GLOB api_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(pem_api STATIC ${api_sources})
 target_include_directories(pem_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pem_api PUBLIC pem_renderer nlohmann_json::nlohmann_json PRIVATE pem_warnings)
+target_link_libraries(pem_api PUBLIC pem_renderer pem_reference nlohmann_json::nlohmann_json PRIVATE pem_warnings)

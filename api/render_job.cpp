@@ -1,6 +1,8 @@
 #include "render_job.hpp"
 
 #include <cmath>
+#include <filesystem>
+#include <memory>
 #include <numbers>
 
 #include <glm/geometric.hpp>
@@ -21,28 +23,12 @@
 #include "image/display_transform.hpp"
 #include "image/image_io.hpp"
 #include "probe/default_sky.hpp"
-#include "probe/probe_validation.hpp"
+#include "reference_job.hpp"
+#include "render_session.hpp"
+#include "scene_inputs.hpp"
 
 namespace pem::api {
 namespace {
-
-// Without an explicit or a scene camera: a 3/4 view from the front right, above, framing
-// the bounding sphere of the scene (or eye height above the origin for an empty scene).
-Camera automatic_camera(const Bounds& bounds) {
-  if (bounds.empty()) return Camera{{0.0, 1.2, 5.0}, {0.0, 0.5, 0.0}, {0.0, 1.0, 0.0}, 40.0};
-  const glm::dvec3 lo(bounds.min), hi(bounds.max);
-  const glm::dvec3 centre = 0.5 * (lo + hi);
-  const double radius = std::max(0.5 * glm::length(hi - lo), 1e-9);
-  const double yfov = 40.0;
-  const double distance = 1.1 * radius / std::sin(0.5 * yfov * std::numbers::pi / 180.0);
-  const glm::dvec3 from = glm::normalize(glm::dvec3(0.55, 0.35, 0.75));
-  return Camera{centre + distance * from, centre, {0.0, 1.0, 0.0}, yfov};
-}
-
-Expected<Scene> load_scene(const std::string& scene) {
-  if (scene == "default") return make_default_scene();
-  return import_gltf(scene);
-}
 
 // The overrides of spec/conventions.md act on the materials before upload: a mirror is
 // white, Lambert keeps the base colour; both ignore alpha.
@@ -62,8 +48,13 @@ Direction world_direction(const Direction& probe_direction, Degrees rotation) {
 
 // A light adds nothing where it has no energy or where no visible surface faces its
 // region (light_culling.hpp): it gets neither stack lookups nor a shadow map.
-ProbeLighting keep_contributing_lights(ProbeLighting lighting, const Image& positions, const Image& normals,
-                                       const glm::dvec3& eye, Degrees rotation) {
+struct KeptLights {
+  ProbeLighting lighting;
+  std::vector<uint32_t> index;  // of each kept light in the full set
+};
+
+KeptLights keep_contributing_lights(const ProbeLighting& lighting, const Image& positions, const Image& normals,
+                                    const glm::dvec3& eye, Degrees rotation) {
   std::vector<LightCone> cones;
   // Region radii run to texel centres; half a level-0 texel's diagonal and the fast
   // filter's blur past a region's edge widen every cone a little.
@@ -71,18 +62,54 @@ ProbeLighting keep_contributing_lights(ProbeLighting lighting, const Image& posi
   for (const Light& l : lighting.lights.lights)
     cones.push_back({world_direction(l.direction, rotation), l.angular_radius + margin});
   const std::vector<bool> reaches = lights_reaching_surfaces(positions, normals, eye, cones);
-  ProbeLighting kept;
-  kept.lights.requested = lighting.lights.requested;
-  kept.lights.note = lighting.lights.note;
-  kept.pems.params = lighting.pems.params;
+  KeptLights kept;
+  kept.lighting.lights.requested = lighting.lights.requested;
+  kept.lighting.lights.note = lighting.lights.note;
+  kept.lighting.pems.params = lighting.pems.params;
   for (size_t i = 0; i < lighting.lights.lights.size(); ++i) {
     const Light& l = lighting.lights.lights[i];
     if (!(l.energy.x > 0 || l.energy.y > 0 || l.energy.z > 0) || !reaches[i]) continue;
-    kept.lights.lights.push_back(l);
-    kept.pems.stacks.push_back(std::move(lighting.pems.stacks[i]));
+    kept.lighting.lights.lights.push_back(l);
+    kept.lighting.pems.stacks.push_back(lighting.pems.stacks[i]);
+    kept.index.push_back(uint32_t(i));
   }
-  kept.lights.produced = uint32_t(kept.lights.lights.size());
+  kept.lighting.lights.produced = uint32_t(kept.lighting.lights.lights.size());
   return kept;
+}
+
+// Changes to the file (its size or time) make a new entry; "default" is built in.
+std::string scene_key(const std::string& path, MaterialOverride override) {
+  std::string key = "scene/override=" + std::to_string(int(override)) + "/";
+  if (path == "default") return key + "default";
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  const auto time = std::filesystem::last_write_time(path, ec);
+  return key + "size=" + std::to_string(ec ? 0 : size) + "/time=" +
+         std::to_string(ec ? 0 : time.time_since_epoch().count()) + "/" + std::filesystem::absolute(path).string();
+}
+
+size_t mesh_bytes(const GpuMesh& m) {
+  size_t bytes = 0;
+  for (const gpu::Buffer* b : {&m.positions, &m.normals, &m.colors, &m.tangents, &m.uv0, &m.uv1, &m.indices,
+                               &m.materials, &m.textures, &m.texels})
+    bytes += size_t(b->size());
+  return bytes;
+}
+
+Expected<std::shared_ptr<const DeviceScene>> device_scene(RenderSession& session, const RenderRequest& request) {
+  return session.scenes().get_or_build(scene_key(request.scene, request.material_override),
+                                       [&]() -> Expected<std::pair<std::shared_ptr<const DeviceScene>, size_t>> {
+    auto loaded = std::make_shared<DeviceScene>();
+    PEM_TRY(scene, load_scene(request.scene));
+    loaded->scene = std::move(scene);
+    apply_override(loaded->scene, request.material_override);
+    if (loaded->scene.triangle_count() > 0) {
+      PEM_TRY(mesh, upload_mesh(session.gpu(), loaded->scene));
+      loaded->mesh = std::move(mesh);
+    }
+    const size_t bytes = mesh_bytes(loaded->mesh) + loaded->scene.vertex_count() * 64 + loaded->scene.indices.size() * 4;
+    return std::pair<std::shared_ptr<const DeviceScene>, size_t>(std::move(loaded), bytes);
+  });
 }
 
 // The overrides (and a uniform glossiness) shade with the base colour only; otherwise the
@@ -115,18 +142,6 @@ Glossiness shading_glossiness(const RenderRequest& r) {
   return Glossiness{0.0};
 }
 
-Expected<LoadedProbe> load_probe(const std::string& probe) {
-  if (probe == "default") {
-    LoadedProbe p;
-    p.image = make_default_sky();
-    p.info.width = p.image.width;
-    p.info.height = p.image.height;
-    p.info.notes.push_back("probe: built-in procedural sky with a sun");
-    return p;
-  }
-  return read_probe(probe);
-}
-
 void fill_background(Image& frame, const RenderRequest& request) {
   for (uint32_t y = 0; y < frame.height; ++y)
     for (uint32_t x = 0; x < frame.width; ++x) {
@@ -139,82 +154,94 @@ void fill_background(Image& frame, const RenderRequest& request) {
 
 }  // namespace
 
-Expected<RenderResult> render(gpu::Context& ctx, const RenderRequest& request) {
+Expected<RenderResult> render(RenderSession& session, const RenderRequest& request) {
+  if (request.quality == Quality::Reference) return render_reference_job(request);
+  gpu::Context& ctx = session.gpu();
   RenderResult result;
-  PEM_TRY(loaded, load_probe(request.probe));
-  for (auto& note : loaded.info.notes) result.notes.push_back(note);
-  // Rotation is applied to lookup directions, never by resampling the probe.
-  PEM_TRY(probe, validate_probe(std::move(loaded.image), ProbeValidationOptions{}));
-  if (probe.report.negative_clamped > 0)
-    result.notes.push_back(std::to_string(probe.report.negative_clamped) + " negative probe values clamped to 0");
-  PEM_TRY(scene, load_scene(request.scene));
+  PEM_TRY(probe_image, load_valid_probe(request.probe, result.notes));
+  PEM_TRY(loaded_scene, device_scene(session, request));
+  const Scene& scene = loaded_scene->scene;
   for (auto& w : scene.warnings) result.notes.push_back("scene: " + w);
-  apply_override(scene, request.material_override);
 
-  Camera camera = automatic_camera(scene.bounds);
-  if (scene.camera) camera = Camera{scene.camera->position, scene.camera->target, scene.camera->up, scene.camera->yfov_deg};
-  if (request.camera) camera = *request.camera;
+  const Camera camera = view_camera(request.camera, scene);
   PEM_TRY(basis, make_camera_basis(camera, request.width, request.height));
 
-  if (scene.triangle_count() > 0) {
-    PEM_TRY(mesh, upload_mesh(ctx, scene));
-    PEM_TRY(pass, GBufferPass::create(ctx));
-    const SurfaceInputs inputs = surface_inputs(request);
-    PEM_TRY(gbuffer, pass.render(mesh, basis, inputs));
-    ShadingOptions shading;
-    shading.inputs = inputs;
-    shading.glossiness = shading_glossiness(request);
-    shading.rotation = Degrees{request.probe_rotation_deg};
-    shading.background = request.background == BackgroundMode::Probe         ? Background::Probe
-                         : request.background == BackgroundMode::Transparent ? Background::Transparent
-                                                                             : Background::Colour;
-    shading.background_colour = request.background_colour;
-    const bool mirror = inputs == SurfaceInputs::BaseColour && shading.glossiness.value >= 1.0;
-    if (mirror) {
-      // The mirror reads the probe itself in r: no regions, stacks or shadows.
-      PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, probe.image, ProbeLighting{}, ShadowMaps{}, shading));
+  if (scene.triangle_count() == 0) {
+    result.notes.push_back("scene: no triangles; the frame is background only");
+    if (request.background == BackgroundMode::Probe) {
+      PEM_TRY(frame, render_background(ctx, probe_image, Degrees{request.probe_rotation_deg}, basis));
       result.frame = std::move(frame);
-      result.notes.push_back("shading: mirror lookups in the probe, without visibility");
-      return result;
+    } else {
+      result.frame = Image::make(request.width, request.height, 4);
+      fill_background(result.frame, request);
     }
-    ProbeLightingParams params;
-    params.lights = request.lights.value_or(preset_lights(request.quality));
-    params.pem.base_width = request.pem_width.value_or(256);
-    params.pem.filter = request.pem_filter.value_or(PemFilter::Fast);
-    const GlossinessRange range = needed_glossiness(scene, inputs, shading.glossiness);
-    params.pem.min_glossiness = range.min;
-    params.pem.max_glossiness = range.max;
-    PEM_TRY(built, build_probe_lighting(ctx, probe.image, params));
-    if (!built.lights.note.empty()) result.notes.push_back("lights: " + built.lights.note);
-    const size_t produced = built.lights.lights.size();
-    PEM_TRY(positions, download_target(gbuffer.targets.colors[0]));
-    PEM_TRY(normals, download_target(gbuffer.targets.colors[1]));
-    const ProbeLighting lighting =
-        keep_contributing_lights(std::move(built), positions, normals, basis.position, shading.rotation);
-    if (lighting.lights.lights.size() < produced)
-      result.notes.push_back("lights: " + std::to_string(produced - lighting.lights.lights.size()) + " of " +
-                             std::to_string(produced) + " add nothing to the visible surfaces and are skipped");
-    std::vector<glm::dvec3> toward;
-    for (const Light& l : lighting.lights.lights) toward.push_back(world_direction(l.direction, shading.rotation));
-    const uint32_t map_size = request.shadow_map_size.value_or(preset_shadow_map_size(request.quality));
-    PEM_TRY(maps, render_shadow_maps(ctx, mesh, toward, map_size, inputs));
-    maps.spread = radiance_weighted_spreads(probe.image, lighting.lights.lights);
-    PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, probe.image, lighting, maps, shading));
-    result.frame = std::move(frame);
-    result.notes.push_back("shading: " + std::to_string(lighting.lights.lights.size()) +
-                           " lights with shadow maps of " + std::to_string(map_size) + "^2");
     return result;
   }
 
-  result.notes.push_back("scene: no triangles; the frame is background only");
-  if (request.background == BackgroundMode::Probe) {
-    PEM_TRY(frame, render_background(ctx, probe.image, Degrees{request.probe_rotation_deg}, basis));
+  const GpuMesh& mesh = loaded_scene->mesh;
+  PEM_TRY(pass, GBufferPass::create(ctx));
+  const SurfaceInputs inputs = surface_inputs(request);
+  PEM_TRY(gbuffer, pass.render(mesh, basis, inputs));
+  ShadingOptions shading;
+  shading.inputs = inputs;
+  shading.glossiness = shading_glossiness(request);
+  shading.rotation = Degrees{request.probe_rotation_deg};
+  shading.background = request.background == BackgroundMode::Probe         ? Background::Probe
+                       : request.background == BackgroundMode::Transparent ? Background::Transparent
+                                                                           : Background::Colour;
+  shading.background_colour = request.background_colour;
+  if (inputs == SurfaceInputs::BaseColour && shading.glossiness.value >= 1.0) {
+    // The mirror reads the probe itself in r: no regions, stacks or shadows.
+    PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, probe_image, ProbeLighting{}, ShadowMaps{}, shading));
     result.frame = std::move(frame);
-  } else {
-    result.frame = Image::make(request.width, request.height, 4);
-    fill_background(result.frame, request);
+    result.notes.push_back("shading: mirror lookups in the probe, without visibility");
+    return result;
   }
+
+  ProbeLightingParams params;
+  params.lights = request.lights.value_or(preset_lights(request.quality));
+  params.split = request.light_split;
+  params.pem.base_width = request.pem_width.value_or(256);
+  params.pem.filter = request.pem_filter.value_or(PemFilter::Fast);
+  const GlossinessRange range = needed_glossiness(scene, inputs, shading.glossiness);
+  params.pem.min_glossiness = range.min;
+  params.pem.max_glossiness = range.max;
+  PEM_TRY(built, session.lighting().get(ctx, probe_image, params));
+  if (!built->lights.note.empty()) result.notes.push_back("lights: " + built->lights.note);
+  const size_t produced = built->lights.lights.size();
+  PEM_TRY(positions, download_target(gbuffer.targets.colors[0]));
+  PEM_TRY(normals, download_target(gbuffer.targets.colors[1]));
+  const KeptLights kept = keep_contributing_lights(*built, positions, normals, basis.position, shading.rotation);
+  const ProbeLighting& lighting = kept.lighting;
+  if (lighting.lights.lights.size() < produced)
+    result.notes.push_back("lights: " + std::to_string(produced - lighting.lights.lights.size()) + " of " +
+                           std::to_string(produced) + " add nothing to the visible surfaces and are skipped");
+
+  const uint32_t map_size = request.shadow_map_size.value_or(preset_shadow_map_size(request.quality));
+  std::string shadow_key = lighting_cache_key(hash_probe_pixels(probe_image), params) +
+                           "/rotation=" + std::to_string(request.probe_rotation_deg) + "/" +
+                           scene_key(request.scene, request.material_override) + "/size=" +
+                           std::to_string(map_size) + "/inputs=" + std::to_string(int(inputs)) + "/kept=";
+  for (uint32_t i : kept.index) shadow_key += std::to_string(i) + ",";
+  PEM_TRY(maps, session.shadows().get_or_build(shadow_key, [&]() -> Expected<std::pair<std::shared_ptr<const ShadowMaps>, size_t>> {
+    std::vector<glm::dvec3> toward;
+    for (const Light& l : lighting.lights.lights) toward.push_back(world_direction(l.direction, shading.rotation));
+    PEM_TRY(rendered, render_shadow_maps(ctx, mesh, toward, map_size, inputs));
+    rendered.spread = radiance_weighted_spreads(probe_image, lighting.lights.lights);
+    size_t bytes = 0;
+    for (const gpu::Buffer& b : rendered.depths) bytes += size_t(b.size());
+    return std::pair<std::shared_ptr<const ShadowMaps>, size_t>(std::make_shared<ShadowMaps>(std::move(rendered)), bytes);
+  }));
+  PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, probe_image, lighting, *maps, shading));
+  result.frame = std::move(frame);
+  result.notes.push_back("shading: " + std::to_string(lighting.lights.lights.size()) +
+                         " lights with shadow maps of " + std::to_string(map_size) + "^2");
   return result;
+}
+
+Expected<RenderResult> render(gpu::Context& ctx, const RenderRequest& request) {
+  PEM_TRY(session, RenderSession::create(ctx));
+  return render(*session, request);
 }
 
 Expected<std::vector<uint8_t>> encode_output(const Image& frame, const OutputOptions& output,

@@ -2,6 +2,7 @@
 // One render request carried out: probe loaded, frame rendered, images encoded. The
 // command line and the service are thin shells over these calls.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,9 +16,15 @@ namespace pem::api {
 struct RenderResult {
   Image frame;                     // RGBA linear radiance, alpha = coverage
   std::vector<std::string> notes;  // what was done to the inputs, for the log
+  std::optional<double> noise_rel_rms;  // quality "reference": the frame's estimated relative RMS noise
 };
 
-// Paths in `request` must already be resolved (resolve_paths).
+class RenderSession;
+
+// Paths in `request` must already be resolved (resolve_paths). With a session, probes'
+// lights and stacks, scenes and shadow maps are kept for later requests
+// (render_session.hpp); without one, each call builds them afresh.
+Expected<RenderResult> render(RenderSession& session, const RenderRequest& request);
 Expected<RenderResult> render(gpu::Context& ctx, const RenderRequest& request);
 
 // EXR: the linear frame unchanged, alpha = coverage. PNG: exposure, tone curve and sRGB,

@@ -124,7 +124,7 @@ Expected<OutputOptions> parse_output(const json& j) {
 
 Expected<RenderRequest> parse_render_request(const json& j, const RequestLimits& limits) {
   PEM_CHECK(check_fields(j, "", {"scene", "probe", "probe_rotation_deg", "camera", "width", "height", "quality",
-                                 "lights", "shadow_map_size", "pem_width", "pem_filter", "samples",
+                                 "lights", "light_split", "shadow_map_size", "pem_width", "pem_filter", "samples",
                                  "material_override", "glossiness", "background", "output"}));
   RenderRequest r;
   if (j.contains("scene")) {
@@ -175,6 +175,11 @@ Expected<RenderRequest> parse_render_request(const json& j, const RequestLimits&
   if (j.contains("pem_width")) {
     PEM_TRY(n, positive_integer(j["pem_width"], ".pem_width", 8192));
     r.pem_width = n;
+  }
+  if (j.contains("light_split")) {
+    PEM_TRY(m, choice<SplitMethod>(j["light_split"], ".light_split",
+                                   {{"median_energy", SplitMethod::MedianEnergy}, {"min_variance", SplitMethod::MinVariance}}));
+    r.light_split = m;
   }
   if (j.contains("pem_filter")) {
     PEM_TRY(f, choice<PemFilter>(j["pem_filter"], ".pem_filter", {{"fast", PemFilter::Fast}, {"exact", PemFilter::Exact}}));

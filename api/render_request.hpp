@@ -14,6 +14,7 @@
 #include "image/display_transform.hpp"
 #include "image/image_io.hpp"
 #include "pem/pem_levels.hpp"
+#include "probe/median_cut.hpp"
 
 namespace pem::api {
 
@@ -37,6 +38,9 @@ struct RenderRequest {
   uint32_t height = 512;
   Quality quality = Quality::Balanced;
   std::optional<uint32_t> lights;
+  // How the median cut places its boundaries: the variance-minimising split measured lower
+  // image error on every public case (docs/quality.md).
+  SplitMethod light_split = SplitMethod::MinVariance;
   std::optional<uint32_t> shadow_map_size;
   std::optional<uint32_t> pem_width;
   std::optional<PemFilter> pem_filter;

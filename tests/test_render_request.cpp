@@ -109,3 +109,22 @@ TEST(RenderRequest, EverySharedReferenceCaseParses) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(RenderRequest, LightSplitDefaultsToTheVarianceMinimisingCut) {
+  auto r = parse_render_request_text("{}");
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->light_split, pem::SplitMethod::MinVariance);
+  auto m = parse_render_request_text(R"({"light_split": "median_energy"})");
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  EXPECT_EQ(m->light_split, pem::SplitMethod::MedianEnergy);
+}
+
+TEST(RenderRequest, UnknownLightSplitIsAnErrorNamingTheField) {
+  auto r = parse_render_request_text(R"({"light_split": "kd-tree"})");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find(".light_split"), std::string::npos) << r.error().message;
+}
+
+}  // namespace

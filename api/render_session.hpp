@@ -1,0 +1,60 @@
+#pragma once
+// What stays between renders in one process (the service, batch jobs, orbits): a probe's
+// lights and PEM stacks, scenes on the device, and shadow maps. Shadow maps depend on the
+// scene, the lights and their parameters but not on the camera, so a further view of a
+// scene under the same probe costs only its G-buffer and shading pass.
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "cache/lru_cache.hpp"
+#include "core/expected.hpp"
+#include "frame/gpu_mesh.hpp"
+#include "frame/shadow_pass.hpp"
+#include "gpu/context.hpp"
+#include "lighting/probe_lighting.hpp"
+#include "scene/scene.hpp"
+
+namespace pem::api {
+
+struct SessionOptions {
+  size_t lighting_bytes = size_t(512) << 20;
+  size_t scene_bytes = size_t(1) << 30;
+  size_t shadow_bytes = size_t(1) << 30;
+  std::optional<std::filesystem::path> disk_cache;  // the lighting cache's disk tier
+};
+
+// A scene as imported (material override applied) and uploaded.
+struct DeviceScene {
+  Scene scene;
+  GpuMesh mesh;  // empty for a scene without triangles
+};
+
+struct SessionStats {
+  CacheStats lighting, scenes, shadows;
+};
+
+class RenderSession {
+ public:
+  static Expected<std::unique_ptr<RenderSession>> create(gpu::Context& ctx, const SessionOptions& options = {});
+
+  gpu::Context& gpu() const { return *ctx_; }
+  LightingCache& lighting() { return *lighting_; }
+  // Keyed by the scene file's path, size and modification time (external buffers and
+  // images a .gltf names are not checked) and the material override.
+  LruCache<DeviceScene>& scenes() { return scenes_; }
+  LruCache<ShadowMaps>& shadows() { return shadows_; }
+  SessionStats stats() const { return {lighting_->stats(), scenes_.stats(), shadows_.stats()}; }
+
+ private:
+  RenderSession(gpu::Context& ctx, std::unique_ptr<LightingCache> lighting, const SessionOptions& options)
+      : ctx_(&ctx), lighting_(std::move(lighting)), scenes_(options.scene_bytes), shadows_(options.shadow_bytes) {}
+  gpu::Context* ctx_;
+  std::unique_ptr<LightingCache> lighting_;
+  LruCache<DeviceScene> scenes_;
+  LruCache<ShadowMaps> shadows_;
+};
+
+}  // namespace pem::api
