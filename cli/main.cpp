@@ -2,16 +2,6 @@
 #include <string>
 
 #include "commands.hpp"
-#include "status_map.hpp"
-
-namespace pem::cli {
-
-int fail(const Error& error) {
-  std::fprintf(stderr, "pemrender: %s\n", error.message.c_str());
-  return api::exit_code(error.code);
-}
-
-}  // namespace pem::cli
 
 namespace {
 
@@ -23,6 +13,8 @@ void usage(std::FILE* out) {
       "  render    render a request to PNG and/or EXR (pemrender render --help)\n"
       "  probe     inspect a probe: statistics and median-cut lights (pemrender probe --help)\n"
       "  diff      relative RMSE of a render against a reference image, over covered pixels\n"
+      "  bench     bench quality: error, time and memory of PEM settings and the reference\n"
+      "            tracer on the reference cases (pemrender bench quality --help)\n"
       "  devices   show the Vulkan device that would be chosen\n"
       "\n"
       "environment: PEM_DEVICE=<name substring> picks a device, PEM_VALIDATION=1 enables\n"
@@ -43,6 +35,7 @@ int main(int argc, char** argv) {
   if (command == "devices") return pem::cli::devices_command(args);
   if (command == "probe") return pem::cli::probe_command(args);
   if (command == "diff") return pem::cli::diff_command(args);
+  if (command == "bench") return pem::cli::bench_command(args);
   if (command == "--help" || command == "-h" || command == "help") {
     usage(stdout);
     return 0;
