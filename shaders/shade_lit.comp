@@ -147,7 +147,8 @@ bool tap_lit(ShadowLookup q, vec2 o, out float blocker) {
 // VIS_i: the fraction of the light's region seen from p, as a percentage-closer filter
 // whose width follows the region's radiance-weighted spread and the blocker's distance
 // (PCSS). A region without spread (one texel) casts a hard shadow, filtered 2x2.
-float visibility(uint light, vec3 p, vec3 n) {  // n: the triangle's normal
+// n: the triangle's normal; shading: the shading normal, whose cosine weights the taps.
+float visibility(uint light, vec3 p, vec3 n, vec3 shading) {
   vec4 r = shadow_frame[light * 5u], u = shadow_frame[light * 5u + 1u];
   vec4 f = shadow_frame[light * 5u + 2u], o = shadow_frame[light * 5u + 3u];
   float spread = shadow_frame[light * 5u + 4u].x;  // radians, RMS over both axes
@@ -190,9 +191,18 @@ float visibility(uint light, vec3 p, vec3 n) {  // n: the triangle's normal
   if (count == 0.0) return 1.0;
   float distance = max(q.z - sum / count, 0.0);
   float width = min(tan(min(sigma, 1.4)) * distance / world_texel, kMaxPenumbraTexels / kOuterTap);
-  float lit = 0.0;
-  for (uint i = 0u; i < kShadowTaps; ++i) lit += tap_lit(q, gaussian_tap(i, 1.3) * width, blocker) ? 1.0 : 0.0;
-  return lit / float(kShadowTaps);
+  // Each tap stands for a direction of the region (the same Gaussian in angle); weighting
+  // it by the receiver's cosine makes VIS the cosine- and radiance-weighted visible fraction
+  // that PEM_i's own cosine weighting asks for.
+  float lit = 0.0, total = 0.0;
+  for (uint i = 0u; i < kShadowTaps; ++i) {
+    vec2 t = gaussian_tap(i, 1.3);
+    vec3 toward = normalize(-f.xyz + tan(clamp(sigma * t.x, -1.4, 1.4)) * r.xyz + tan(clamp(sigma * t.y, -1.4, 1.4)) * u.xyz);
+    float w = max(dot(shading, toward), 0.0);
+    total += w;
+    lit += tap_lit(q, t * width, blocker) ? w : 0.0;
+  }
+  return total > 0.0 ? lit / total : 0.0;
 }
 
 vec2 lookup_uv(vec3 world_dir) { return direction_to_uv(world_to_probe(world_dir, params.shading.zw)); }
@@ -228,7 +238,7 @@ void main() {
     vec2 uv = lookup_uv(normalize(n * (1.0 - g) + r * g));
     vec3 sum = vec3(0.0);
     for (uint light = first; light < end; ++light) {
-      float vis = visibility(light, p.xyz, face_normal);
+      float vis = visibility(light, p.xyz, face_normal, n);
       if (vis > 0.0) sum += vis * blended_sample(light, b, uv);
     }
     frame[i] = adding ? frame[i] + vec4(base * sum, 0.0) : vec4(base * sum, 1.0);
@@ -252,7 +262,7 @@ void main() {
   bool diffuse_on = any(greaterThan(diffuse_weight, vec3(0.0)));
   vec3 diffuse = vec3(0.0), glossy = vec3(0.0);
   for (uint light = first; light < end; ++light) {
-    float vis = visibility(light, p.xyz, face_normal);
+    float vis = visibility(light, p.xyz, face_normal, n);
     if (vis == 0.0) continue;
     if (diffuse_on) diffuse += vis * blended_sample(light, lambert, uv_d);
     glossy += vis * blended_sample(light, specular, uv_s);

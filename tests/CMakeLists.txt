@@ -7,7 +7,13 @@ target_link_libraries(pem_tests PRIVATE pem_renderer pem_api pem_cli pem_warning
 # Tests that read ../shared find it relative to the source tree.
 target_compile_definitions(pem_tests PRIVATE PEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(pem_tests PRIVATE ${CMAKE_DL_LIBS})
+# Instrumented builds run several times slower; the reference-tracer cases need the room.
+if(PEM_SANITIZE)
+  set(pem_test_timeout 1500)
+else()
+  set(pem_test_timeout 300)
+endif()
 gtest_discover_tests(pem_tests
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-  PROPERTIES ENVIRONMENT "PEM_VALIDATION=1" TIMEOUT 300
+  PROPERTIES ENVIRONMENT "PEM_VALIDATION=1" TIMEOUT ${pem_test_timeout}
   DISCOVERY_TIMEOUT 60)
