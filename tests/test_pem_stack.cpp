@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "gpu_test.hpp"
+#include "test_inputs.hpp"
 #include "pem/pem_build.hpp"
 #include "pem/pem_levels.hpp"
 #include "pem/pem_stack.hpp"
@@ -16,6 +17,8 @@
 #include "probe/median_cut.hpp"
 
 namespace {
+
+using pem::testing::smooth_probe;
 
 using pem::Direction;
 using pem::Glossiness;
@@ -40,21 +43,6 @@ Image random_probe(uint32_t width, uint32_t seed, float sigma = 1.0f) {
   return probe;
 }
 
-// A smooth environment: a few broad lobes over a gradient (for lookup accuracy).
-Image smooth_probe(uint32_t width) {
-  Image probe = Image::make(width, width / 2, 3);
-  const Direction a = glm::normalize(Direction{0.3, 0.8, -0.5}), b = glm::normalize(Direction{-0.6, -0.2, 0.7});
-  for (uint32_t y = 0; y < probe.height; ++y)
-    for (uint32_t x = 0; x < probe.width; ++x) {
-      const Direction d = pem::uv_to_direction({(x + 0.5) / probe.width, (y + 0.5) / probe.height});
-      const double la = std::exp(4.0 * (glm::dot(d, a) - 1.0)), lb = std::exp(2.0 * (glm::dot(d, b) - 1.0));
-      float* p = probe.at(x, y);
-      p[0] = float(0.5 + 0.3 * d.y + 3.0 * la + 1.0 * lb);
-      p[1] = float(0.6 + 0.2 * d.y + 2.0 * la + 1.5 * lb);
-      p[2] = float(0.8 + 0.1 * d.y + 1.0 * la + 2.0 * lb);
-    }
-  return probe;
-}
 
 std::vector<Light> regions(const Image& probe, uint32_t n) {
   auto set = pem::median_cut(probe, {n, pem::SplitMethod::MedianEnergy});

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gpu_test.hpp"
+#include "test_inputs.hpp"
 #include "image/image.hpp"
 #include "image/image_io.hpp"
 #include "probe/equirect.hpp"
@@ -93,19 +94,6 @@ struct MeshData {
   std::vector<uint32_t> indices;
 };
 
-inline std::string base64(const std::vector<uint8_t>& bytes) {
-  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (size_t i = 0; i < bytes.size(); i += 3) {
-    const uint32_t n = uint32_t(bytes[i]) << 16 | (i + 1 < bytes.size() ? uint32_t(bytes[i + 1]) << 8 : 0) |
-                       (i + 2 < bytes.size() ? uint32_t(bytes[i + 2]) : 0);
-    out += kAlphabet[n >> 18 & 63];
-    out += kAlphabet[n >> 12 & 63];
-    out += i + 1 < bytes.size() ? kAlphabet[n >> 6 & 63] : '=';
-    out += i + 2 < bytes.size() ? kAlphabet[n & 63] : '=';
-  }
-  return out;
-}
 
 // One node per mesh in scene 0, the default (white) material, one embedded buffer. No
 // min/max on the accessors, so positions reach the importer as written (NaN included).

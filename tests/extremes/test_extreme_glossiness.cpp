@@ -14,11 +14,13 @@
 #include <gtest/gtest.h>
 
 #include "extreme_support.hpp"
+#include "test_inputs.hpp"
 #include "pem/pem_stack.hpp"
 #include "probe/median_cut.hpp"
 
 namespace {
 
+using pem::testing::smooth_probe;
 using pem::Direction;
 using pem::Glossiness;
 using pem::Image;
@@ -33,21 +35,6 @@ constexpr PemFilter kFilters[] = {PemFilter::Fast, PemFilter::Exact};
 
 const char* name(PemFilter f) { return f == PemFilter::Fast ? "fast" : "exact"; }
 
-// A few broad lobes over a gradient: smooth at every scale the levels resolve.
-Image smooth_probe(uint32_t width) {
-  Image probe = Image::make(width, width / 2, 3);
-  const Direction a = glm::normalize(Direction{0.3, 0.8, -0.5}), b = glm::normalize(Direction{-0.6, -0.2, 0.7});
-  for (uint32_t y = 0; y < probe.height; ++y)
-    for (uint32_t x = 0; x < probe.width; ++x) {
-      const Direction d = ex::texel_direction(probe, x, y);
-      const double la = std::exp(4.0 * (glm::dot(d, a) - 1.0)), lb = std::exp(2.0 * (glm::dot(d, b) - 1.0));
-      float* p = probe.at(x, y);
-      p[0] = float(0.5 + 0.3 * d.y + 3.0 * la + 1.0 * lb);
-      p[1] = float(0.6 + 0.2 * d.y + 2.0 * la + 1.5 * lb);
-      p[2] = float(0.8 + 0.1 * d.y + 1.0 * la + 2.0 * lb);
-    }
-  return probe;
-}
 
 // Random directions plus the awkward ones: both poles and both sides of the u seam (-X).
 std::vector<Direction> directions(int random_count, uint32_t seed) {
