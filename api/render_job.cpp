@@ -96,8 +96,9 @@ size_t mesh_bytes(const GpuMesh& m) {
   return bytes;
 }
 
-Expected<std::shared_ptr<const DeviceScene>> device_scene(RenderSession& session, const RenderRequest& request) {
-  return session.scenes().get_or_build(scene_key(request.scene, request.material_override),
+Expected<std::shared_ptr<const DeviceScene>> device_scene(RenderSession& session, const RenderRequest& request,
+                                                          const std::string& key) {
+  return session.scenes().get_or_build(key,
                                        [&]() -> Expected<std::pair<std::shared_ptr<const DeviceScene>, size_t>> {
     auto loaded = std::make_shared<DeviceScene>();
     PEM_TRY(scene, load_scene(request.scene));
@@ -159,7 +160,8 @@ Expected<RenderResult> render(RenderSession& session, const RenderRequest& reque
   gpu::Context& ctx = session.gpu();
   RenderResult result;
   PEM_TRY(probe_image, load_valid_probe(request.probe, result.notes));
-  PEM_TRY(loaded_scene, device_scene(session, request));
+  const std::string scene_id = scene_key(request.scene, request.material_override);
+  PEM_TRY(loaded_scene, device_scene(session, request, scene_id));
   const Scene& scene = loaded_scene->scene;
   for (auto& w : scene.warnings) result.notes.push_back("scene: " + w);
 
@@ -206,7 +208,8 @@ Expected<RenderResult> render(RenderSession& session, const RenderRequest& reque
   const GlossinessRange range = needed_glossiness(scene, inputs, shading.glossiness);
   params.pem.min_glossiness = range.min;
   params.pem.max_glossiness = range.max;
-  PEM_TRY(built, session.lighting().get(ctx, probe_image, params));
+  const std::string lighting_key = lighting_cache_key(hash_probe_pixels(probe_image), params);
+  PEM_TRY(built, session.lighting().get(ctx, probe_image, lighting_key, params));
   if (!built->lights.note.empty()) result.notes.push_back("lights: " + built->lights.note);
   const size_t produced = built->lights.lights.size();
   PEM_TRY(positions, download_target(gbuffer.targets.colors[0]));
@@ -218,9 +221,8 @@ Expected<RenderResult> render(RenderSession& session, const RenderRequest& reque
                            std::to_string(produced) + " add nothing to the visible surfaces and are skipped");
 
   const uint32_t map_size = request.shadow_map_size.value_or(preset_shadow_map_size(request.quality));
-  std::string shadow_key = lighting_cache_key(hash_probe_pixels(probe_image), params) +
-                           "/rotation=" + std::to_string(request.probe_rotation_deg) + "/" +
-                           scene_key(request.scene, request.material_override) + "/size=" +
+  std::string shadow_key = lighting_key + "/rotation=" + std::to_string(request.probe_rotation_deg) + "/" +
+                           scene_id + "/size=" +
                            std::to_string(map_size) + "/inputs=" + std::to_string(int(inputs)) + "/kept=";
   for (uint32_t i : kept.index) shadow_key += std::to_string(i) + ",";
   PEM_TRY(maps, session.shadows().get_or_build(shadow_key, [&]() -> Expected<std::pair<std::shared_ptr<const ShadowMaps>, size_t>> {

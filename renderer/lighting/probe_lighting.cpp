@@ -158,7 +158,12 @@ Expected<std::unique_ptr<LightingCache>> LightingCache::create(size_t byte_budge
 
 Expected<std::shared_ptr<const ProbeLighting>> LightingCache::get(gpu::Context& ctx, const Image& probe,
                                                                   const ProbeLightingParams& params) {
-  const std::string key = lighting_cache_key(hash_probe_pixels(probe), params);
+  return get(ctx, probe, lighting_cache_key(hash_probe_pixels(probe), params), params);
+}
+
+Expected<std::shared_ptr<const ProbeLighting>> LightingCache::get(gpu::Context& ctx, const Image& probe,
+                                                                  const std::string& key,
+                                                                  const ProbeLightingParams& params) {
   return cache_.get_or_build(key, [&]() -> Expected<std::pair<std::shared_ptr<const ProbeLighting>, size_t>> {
     PEM_TRY(built, build_probe_lighting(ctx, probe, params));
     auto value = std::make_shared<const ProbeLighting>(std::move(built));

@@ -53,6 +53,9 @@ class LightingCache {
                                                          const std::optional<std::filesystem::path>& disk_dir);
   Expected<std::shared_ptr<const ProbeLighting>> get(gpu::Context& ctx, const Image& probe,
                                                      const ProbeLightingParams& params);
+  // The same with the key already made (lighting_cache_key), for callers that key more on it.
+  Expected<std::shared_ptr<const ProbeLighting>> get(gpu::Context& ctx, const Image& probe, const std::string& key,
+                                                     const ProbeLightingParams& params);
   CacheStats stats() const { return cache_.stats(); }
 
  private:
