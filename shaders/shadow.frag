@@ -12,13 +12,7 @@ layout(std430, binding = 2) readonly buffer Texels { uint texels[]; };
 #include "material_data.glsl"
 layout(std430, binding = 0) readonly buffer Materials { MaterialData materials[]; };
 
-layout(push_constant) uniform Params {
-  vec4 right;
-  vec4 up;
-  vec4 forward;
-  vec4 origin;
-  uvec4 material;
-} params;
+#include "shadow_frame.glsl"
 
 void main() {
   if (params.material.y == 0u) return;

@@ -1,11 +1,13 @@
 #include <cmath>
 #include <numbers>
+#include <vector>
 #include <utility>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
 #include "frame/gbuffer_pass.hpp"
+#include "frame/gpu_mesh.hpp"
 #include "frame/lit_shading_pass.hpp"
 #include "frame/shadow_pass.hpp"
 #include "gpu_test.hpp"
@@ -117,6 +119,105 @@ TEST_F(GpuTest, BlackProbeGivesBlackFiniteShading) {
   const auto lit = render_lit(gpu(), ground_and_sphere(true, 1.0f), probe, {{0, 3, 6}, {0, 1, 0}, {0, 1, 0}, 50}, 4);
   for (float v : lit.frame.pixels) ASSERT_TRUE(std::isfinite(v));
   EXPECT_EQ(lit.frame.at(32, 40)[0], 0.0f);
+}
+
+// A ground square at y = 0 and above it, at y = 1, a square whose left half (x < 0) is an
+// opaque texel and whose right half is a transparent one, under `mode`.
+pem::Scene ground_under_half_transparent_square(pem::AlphaMode mode) {
+  pem::Scene s;
+  add_quad(s, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}, {-2, 0, -2}, {0, 1, 0});
+  add_quad(s, {-1, 1, 1}, {1, 1, 1}, {1, 1, -1}, {-1, 1, -1}, {0, 1, 0});
+  s = pem::testing::finish_scene(std::move(s));
+  for (size_t i = 4; i < 8; ++i) s.uv0[i] = {s.positions[i].x > 0 ? 1.0f : 0.0f, 0.0f};
+  s.uv1 = s.uv0;
+  pem::Texture t;
+  t.width = 2;
+  t.height = 1;
+  t.rgba8 = {255, 255, 255, 255, 255, 255, 255, 0};
+  t.sampler.mag_filter = t.sampler.min_filter = pem::Sampler::Filter::Nearest;
+  t.sampler.wrap_s = t.sampler.wrap_t = pem::Sampler::Wrap::Clamp;
+  s.textures = {t};
+  s.materials.resize(2);
+  s.materials[1].alpha_mode = mode;
+  s.materials[1].base_color_texture.texture = 0;
+  s.primitives = {{0, 6, 0}, {6, 6, 1}};
+  return s;
+}
+
+std::vector<float> map_depths(const pem::ShadowMaps& maps, size_t map) {
+  const size_t texels = size_t(maps.size) * maps.size;
+  std::vector<float> depths(texels);
+  const auto offset = VkDeviceSize(map % maps.maps_per_buffer) * texels * sizeof(float);
+  EXPECT_TRUE(maps.depths[map / maps.maps_per_buffer].download(std::as_writable_bytes(std::span(depths)), offset).ok());
+  return depths;
+}
+
+// The depth map `map` holds where the light's ray through world point `p` is first blocked.
+float map_depth_at(const pem::ShadowMaps& maps, size_t map, const glm::dvec3& p) {
+  const pem::ShadowFrame& f = maps.frames[map];
+  const glm::dvec3 d = p - f.origin;
+  const double u = 0.5 * (glm::dot(d, f.right) / f.half_width + 1), v = 0.5 * (glm::dot(d, f.up) / f.half_height + 1);
+  const auto x = uint32_t(u * maps.size), y = uint32_t(v * maps.size);
+  return map_depths(maps, map)[size_t(y) * maps.size + x];
+}
+
+pem::ShadowMaps maps_of(pem::gpu::Context& ctx, const pem::Scene& scene, const std::vector<glm::dvec3>& toward,
+                        pem::SurfaceInputs inputs, uint32_t size = 64) {
+  auto mesh = pem::upload_mesh(ctx, scene);
+  EXPECT_TRUE(mesh.ok()) << mesh.error().message;
+  auto maps = pem::render_shadow_maps(ctx, *mesh, toward, size, inputs);
+  EXPECT_TRUE(maps.ok()) << maps.error().message;
+  return std::move(*maps);
+}
+
+TEST_F(GpuTest, AlphaCutOutTexelsCastNoShadowWithTheMaterialsInputs) {
+  const auto maps = maps_of(gpu(), ground_under_half_transparent_square(pem::AlphaMode::Mask), {{0, 1, 0}},
+                            pem::SurfaceInputs::MetallicRoughness);
+  const float under_opaque = map_depth_at(maps, 0, {-0.5, 0, 0.3}), under_clear = map_depth_at(maps, 0, {0.5, 0, 0.3});
+  // The map spans the scene's height: the square at y = 1 is nearer the light than the ground.
+  EXPECT_LT(under_opaque, 0.1f);
+  EXPECT_GT(under_clear, 0.9f);
+  EXPECT_LT(under_clear, 1.0f);
+}
+
+TEST_F(GpuTest, UnderAMaterialOverrideEveryTexelCastsAShadow) {
+  const auto maps = maps_of(gpu(), ground_under_half_transparent_square(pem::AlphaMode::Mask), {{0, 1, 0}},
+                            pem::SurfaceInputs::BaseColour);
+  EXPECT_LT(map_depth_at(maps, 0, {-0.5, 0, 0.3}), 0.1f);
+  EXPECT_LT(map_depth_at(maps, 0, {0.5, 0, 0.3}), 0.1f);
+}
+
+// Opaque scenes take the depth-only pipeline, scenes that may cut out the fragment stage:
+// where nothing is cut out (a mask material whose alpha is 1 everywhere) both write the same maps.
+TEST_F(GpuTest, DepthOnlyMapsEqualTheCutOutPipelinesWhereNothingIsCutOut) {
+  const std::vector<glm::dvec3> toward{glm::normalize(glm::dvec3(0.3, 1, 0.2)), glm::normalize(glm::dvec3(-1, 0.4, 0.5))};
+  auto scene = ground_and_sphere(true, 1.0f);
+  const auto opaque = maps_of(gpu(), scene, toward, pem::SurfaceInputs::MetallicRoughness);
+  scene.materials[0].alpha_mode = pem::AlphaMode::Mask;
+  const auto masked = maps_of(gpu(), scene, toward, pem::SurfaceInputs::MetallicRoughness);
+  for (size_t i = 0; i < toward.size(); ++i) {
+    const auto a = map_depths(opaque, i), b = map_depths(masked, i);
+    size_t blocked = 0;
+    for (float d : a) blocked += d < 1.0f;
+    EXPECT_GT(blocked, a.size() / 10) << "map " << i;
+    EXPECT_EQ(a, b) << "map " << i;
+  }
+}
+
+// Maps are rendered many to a submission: each must be the map its light gets alone.
+TEST_F(GpuTest, EveryMapOfABatchedSubmissionEqualsTheMapRenderedAlone) {
+  std::vector<glm::dvec3> toward;
+  for (int i = 0; i < 70; ++i) {
+    const double phi = 0.37 * i, y = 0.2 + 0.8 * i / 70.0;
+    toward.push_back(glm::normalize(glm::dvec3(std::cos(phi), y, std::sin(phi))));
+  }
+  const auto scene = ground_and_sphere(true, 1.0f);
+  const auto all = maps_of(gpu(), scene, toward, pem::SurfaceInputs::BaseColour, 32);
+  ASSERT_EQ(all.frames.size(), toward.size());
+  for (size_t i : {size_t(0), size_t(63), size_t(64), size_t(69)}) {
+    const auto alone = maps_of(gpu(), scene, {toward[i]}, pem::SurfaceInputs::BaseColour, 32);
+    EXPECT_EQ(map_depths(all, i), map_depths(alone, 0)) << "map " << i;
+  }
 }
 
 }  // namespace

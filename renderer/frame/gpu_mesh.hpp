@@ -17,6 +17,7 @@ struct GpuMesh {
   gpu::Buffer textures;   // per texture: texel offset, width, height, sampling flags
   gpu::Buffer texels;     // every texture's RGBA8 texels, one uint each
   std::vector<Primitive> primitives;
+  std::vector<AlphaMode> alpha_modes;  // per material, as the host chooses pipelines by them
   Bounds bounds;
 };
 

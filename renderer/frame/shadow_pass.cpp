@@ -9,6 +9,7 @@
 #include "gpu/push_constants.hpp"
 #include "gpu/raster_pipeline.hpp"
 #include "shaders/shadow.frag.h"
+#include "shaders/shadow_depth.vert.h"
 #include "shaders/shadow.vert.h"
 
 namespace pem {
@@ -21,6 +22,16 @@ struct ShadowParams {
   float origin[4];
   uint32_t material[4];
 };
+
+// Enough work per submission to keep the device busy between the host's waits, little
+// enough that one submission stays well inside a driver's timeout on a software rasteriser.
+constexpr uint64_t kTrianglesPerSubmit = uint64_t(1) << 24;
+
+uint64_t mesh_triangles(const GpuMesh& mesh) {
+  uint64_t n = 0;
+  for (const Primitive& p : mesh.primitives) n += p.index_count / 3;
+  return n;
+}
 
 }  // namespace
 
@@ -67,22 +78,42 @@ Expected<ShadowMaps> render_shadow_maps(gpu::Context& ctx, const GpuMesh& mesh,
   }
   if (toward_light.empty()) return maps;
 
+  // Only a material that can cut its surface out needs the fragment stage; without one the
+  // rasteriser writes depth alone, from positions alone.
+  const bool cut_outs =
+      inputs == SurfaceInputs::MetallicRoughness &&
+      std::any_of(mesh.primitives.begin(), mesh.primitives.end(), [&](const Primitive& p) {
+        return p.material < mesh.alpha_modes.size() && mesh.alpha_modes[p.material] != AlphaMode::Opaque;
+      });
   gpu::RasterPipelineDesc desc;
-  desc.vertex_spirv = shadow_vert;
-  desc.fragment_spirv = shadow_frag;
-  desc.vertex_attributes = {VK_FORMAT_R32G32B32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32_SFLOAT,
-                            VK_FORMAT_R32G32_SFLOAT};
   desc.depth_format = VK_FORMAT_D32_SFLOAT;
   desc.depth_compare = VK_COMPARE_OP_LESS;
   desc.push_constant_bytes = sizeof(ShadowParams);
-  desc.storage_buffers = 3;
+  std::vector<const gpu::Buffer*> vertex{&mesh.positions};
+  std::vector<const gpu::Buffer*> storage;
+  if (cut_outs) {
+    desc.vertex_spirv = shadow_vert;
+    desc.fragment_spirv = shadow_frag;
+    desc.vertex_attributes = {VK_FORMAT_R32G32B32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32_SFLOAT,
+                              VK_FORMAT_R32G32_SFLOAT};
+    desc.storage_buffers = 3;
+    vertex = {&mesh.positions, &mesh.colors, &mesh.uv0, &mesh.uv1};
+    storage = {&mesh.materials, &mesh.textures, &mesh.texels};
+  } else {
+    desc.vertex_spirv = shadow_depth_vert;
+    desc.vertex_attributes = {VK_FORMAT_R32G32B32_SFLOAT};
+  }
   PEM_TRY(pipeline, gpu::RasterPipeline::create(ctx, desc));
   PEM_TRY(targets, pipeline.make_targets(size, size));
-  PEM_TRY(arena, gpu::DescriptorArena::create(ctx, 1, 3));
+  // One descriptor set per map: a pool holds no more sets than it was made for.
+  const uint32_t sets = uint32_t(toward_light.size());
+  PEM_TRY(arena, gpu::DescriptorArena::create(ctx, sets, 3 * sets));
 
-  const std::array<const gpu::Buffer*, 4> vertex{&mesh.positions, &mesh.colors, &mesh.uv0, &mesh.uv1};
-  const std::array<const gpu::Buffer*, 3> storage{&mesh.materials, &mesh.textures, &mesh.texels};
-  const float clear[4] = {0, 0, 0, 0};
+  // Several maps per submission, as many as keep one submission near kTrianglesPerSubmit.
+  const uint64_t triangles = std::max<uint64_t>(mesh_triangles(mesh), 1);
+  const size_t per_submit = size_t(std::clamp<uint64_t>(kTrianglesPerSubmit / triangles, 1, 64));
+  std::vector<std::vector<ShadowParams>> per_draw(toward_light.size());
+  std::vector<std::vector<gpu::DrawRange>> draws(toward_light.size());
   for (size_t i = 0; i < toward_light.size(); ++i) {
     const ShadowFrame f = fit_shadow_frame(mesh.bounds, toward_light[i]);
     maps.frames.push_back(f);
@@ -91,19 +122,24 @@ Expected<ShadowMaps> render_shadow_maps(gpu::Context& ctx, const GpuMesh& mesh,
     gpu::store_vec4(params.up, f.up, 1.0 / f.half_height);
     gpu::store_vec4(params.forward, f.forward, 1.0 / f.depth_range);
     gpu::store_vec4(params.origin, f.origin, 1.0);
-    std::vector<ShadowParams> per_draw(mesh.primitives.size(), params);
-    std::vector<gpu::DrawRange> draws;
+    per_draw[i].assign(mesh.primitives.size(), params);
     for (size_t d = 0; d < mesh.primitives.size(); ++d) {
-      per_draw[d].material[0] = mesh.primitives[d].material;
-      per_draw[d].material[1] = inputs == SurfaceInputs::MetallicRoughness ? 1u : 0u;
-      draws.push_back({mesh.primitives[d].first_index, mesh.primitives[d].index_count, gpu::push_bytes(per_draw[d])});
+      per_draw[i][d].material[0] = mesh.primitives[d].material;
+      per_draw[i][d].material[1] = inputs == SurfaceInputs::MetallicRoughness ? 1u : 0u;
+      draws[i].push_back(
+          {mesh.primitives[d].first_index, mesh.primitives[d].index_count, gpu::push_bytes(per_draw[i][d])});
     }
+  }
+  const float clear[4] = {0, 0, 0, 0};
+  for (size_t first = 0; first < toward_light.size(); first += per_submit) {
+    const size_t last = std::min(first + per_submit, toward_light.size());
     Status recorded = ok_status();
-    const gpu::Buffer& target = maps.depths[i / maps.maps_per_buffer];
-    const VkDeviceSize offset = VkDeviceSize(i % maps.maps_per_buffer) * map_bytes;
     PEM_CHECK(ctx.submit_and_wait([&](VkCommandBuffer cmd) {
-      recorded = pipeline.record(cmd, arena, targets, vertex, mesh.indices, storage, draws, clear, 1.0f);
-      if (recorded.ok()) targets.depth.record_copy_to(cmd, target.handle(), offset);
+      for (size_t i = first; i < last && recorded.ok(); ++i) {
+        recorded = pipeline.record(cmd, arena, targets, vertex, mesh.indices, storage, draws[i], clear, 1.0f);
+        const VkDeviceSize offset = VkDeviceSize(i % maps.maps_per_buffer) * map_bytes;
+        if (recorded.ok()) targets.depth.record_copy_to(cmd, maps.depths[i / maps.maps_per_buffer].handle(), offset);
+      }
     }));
     PEM_CHECK(recorded);
   }

@@ -54,6 +54,8 @@ Expected<RasterPipeline> RasterPipeline::create(Context& ctx, const RasterPipeli
   p.depth_format_ = desc.depth_format;
   p.push_bytes_ = desc.push_constant_bytes;
   p.storage_buffers_ = desc.storage_buffers;
+  const bool has_fragment = !desc.fragment_spirv.empty();
+  p.stages_ = VK_SHADER_STAGE_VERTEX_BIT | (has_fragment ? VK_SHADER_STAGE_FRAGMENT_BIT : 0);
   const bool has_depth = desc.depth_format != VK_FORMAT_UNDEFINED;
 
   std::vector<VkAttachmentDescription> attachments;
@@ -93,14 +95,12 @@ Expected<RasterPipeline> RasterPipeline::create(Context& ctx, const RasterPipeli
 
   std::vector<VkDescriptorSetLayoutBinding> bindings(desc.storage_buffers);
   for (uint32_t i = 0; i < desc.storage_buffers; ++i)
-    bindings[i] = {i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
-                   nullptr};
+    bindings[i] = {i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, p.stages_, nullptr};
   VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
   set_info.bindingCount = uint32_t(bindings.size());
   set_info.pBindings = bindings.data();
   PEM_VK(vkCreateDescriptorSetLayout(ctx.device(), &set_info, nullptr, &p.set_layout_));
-  const VkPushConstantRange range{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                                  desc.push_constant_bytes};
+  const VkPushConstantRange range{p.stages_, 0, desc.push_constant_bytes};
   VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
   layout_info.setLayoutCount = 1;
   layout_info.pSetLayouts = &p.set_layout_;
@@ -109,12 +109,15 @@ Expected<RasterPipeline> RasterPipeline::create(Context& ctx, const RasterPipeli
   PEM_VK(vkCreatePipelineLayout(ctx.device(), &layout_info, nullptr, &p.layout_));
 
   PEM_TRY(vert, make_module(ctx.device(), desc.vertex_spirv));
-  auto frag_module = make_module(ctx.device(), desc.fragment_spirv);
-  if (!frag_module.ok()) {
-    vkDestroyShaderModule(ctx.device(), vert, nullptr);
-    return frag_module.error();
+  VkShaderModule frag = VK_NULL_HANDLE;
+  if (has_fragment) {
+    auto frag_module = make_module(ctx.device(), desc.fragment_spirv);
+    if (!frag_module.ok()) {
+      vkDestroyShaderModule(ctx.device(), vert, nullptr);
+      return frag_module.error();
+    }
+    frag = *frag_module;
   }
-  const VkShaderModule frag = *frag_module;
   VkPipelineShaderStageCreateInfo stages[2] = {{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
                                                {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
   stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -167,7 +170,7 @@ Expected<RasterPipeline> RasterPipeline::create(Context& ctx, const RasterPipeli
   dynamic.pDynamicStates = dynamic_states;
 
   VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-  info.stageCount = 2;
+  info.stageCount = has_fragment ? 2 : 1;
   info.pStages = stages;
   info.pVertexInputState = &vertex_input;
   info.pInputAssemblyState = &assembly;
@@ -181,7 +184,7 @@ Expected<RasterPipeline> RasterPipeline::create(Context& ctx, const RasterPipeli
   info.renderPass = p.render_pass_;
   const VkResult result = vkCreateGraphicsPipelines(ctx.device(), VK_NULL_HANDLE, 1, &info, nullptr, &p.pipeline_);
   vkDestroyShaderModule(ctx.device(), vert, nullptr);
-  vkDestroyShaderModule(ctx.device(), frag, nullptr);
+  if (frag) vkDestroyShaderModule(ctx.device(), frag, nullptr);
   if (result != VK_SUCCESS) return vk_error(result, "vkCreateGraphicsPipelines");
   return p;
 }
@@ -198,6 +201,7 @@ RasterPipeline& RasterPipeline::operator=(RasterPipeline&& other) noexcept {
     depth_format_ = other.depth_format_;
     push_bytes_ = other.push_bytes_;
     storage_buffers_ = other.storage_buffers_;
+    stages_ = other.stages_;
   }
   return *this;
 }
@@ -280,8 +284,7 @@ Status RasterPipeline::record(VkCommandBuffer cmd, DescriptorArena& arena, const
       return make_error(ErrorCode::Internal, "draw with the wrong push-constant size");
     }
     if (push_bytes_)
-      vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, push_bytes_,
-                         d.push_constants.data());
+      vkCmdPushConstants(cmd, layout_, stages_, 0, push_bytes_, d.push_constants.data());
     vkCmdDrawIndexed(cmd, d.index_count, 1, d.first_index, 0, 0);
   }
   vkCmdEndRenderPass(cmd);

@@ -19,7 +19,7 @@ namespace pem::gpu {
 
 struct RasterPipelineDesc {
   std::span<const uint32_t> vertex_spirv;
-  std::span<const uint32_t> fragment_spirv;
+  std::span<const uint32_t> fragment_spirv;  // empty: no fragment stage (depth only)
   std::vector<VkFormat> vertex_attributes;  // attribute i reads binding i, tightly packed
   std::vector<VkFormat> color_formats;
   VkFormat depth_format = VK_FORMAT_UNDEFINED;  // UNDEFINED: no depth attachment
@@ -76,6 +76,7 @@ class RasterPipeline {
   VkPipeline pipeline_ = VK_NULL_HANDLE;
   std::vector<VkFormat> color_formats_;
   VkFormat depth_format_ = VK_FORMAT_UNDEFINED;
+  VkShaderStageFlags stages_ = VK_SHADER_STAGE_VERTEX_BIT;
   uint32_t push_bytes_ = 0;
   uint32_t storage_buffers_ = 0;
 };
