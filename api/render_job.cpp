@@ -1,5 +1,6 @@
 #include "render_job.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -80,14 +81,29 @@ KeptLights keep_contributing_lights(const ProbeLighting& lighting, const Image& 
 }
 
 // Changes to the file (its size or time) make a new entry; "default" is built in.
-std::string scene_key(const std::string& path, MaterialOverride override) {
-  std::string key = "scene/override=" + std::to_string(int(override)) + "/";
-  if (path == "default") return key + "default";
+// A file's identity for the session's caches: path, size and modification time.
+std::string file_key(const std::string& path) {
+  if (path == "default") return "default";
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
   const auto time = std::filesystem::last_write_time(path, ec);
-  return key + "size=" + std::to_string(ec ? 0 : size) + "/time=" +
-         std::to_string(ec ? 0 : time.time_since_epoch().count()) + "/" + std::filesystem::absolute(path).string();
+  return "size=" + std::to_string(ec ? 0 : size) + "/time=" + std::to_string(ec ? 0 : time.time_since_epoch().count()) +
+         "/" + std::filesystem::absolute(path).string();
+}
+
+std::string scene_key(const std::string& path, MaterialOverride override) {
+  return "scene/override=" + std::to_string(int(override)) + "/" + file_key(path);
+}
+
+Expected<std::shared_ptr<const LoadedProbe>> session_probe(RenderSession& session, const std::string& path) {
+  return session.probes().get_or_build("probe/" + file_key(path),
+                                       [&]() -> Expected<std::pair<std::shared_ptr<const LoadedProbe>, size_t>> {
+    auto loaded = std::make_shared<LoadedProbe>();
+    PEM_TRY(image, load_valid_probe(path, loaded->notes));
+    loaded->image = std::move(image);
+    const size_t bytes = loaded->image.pixels.size() * sizeof(float);
+    return std::pair<std::shared_ptr<const LoadedProbe>, size_t>(std::move(loaded), bytes);
+  });
 }
 
 size_t mesh_bytes(const GpuMesh& m) {
@@ -168,15 +184,35 @@ Expected<std::vector<float>> traced_visibility(const Scene& scene, const Image& 
                                       {&positions, &normals}, options);
 }
 
+// Appends the time since the previous mark (or since construction) as the named stage.
+class StageClock {
+ public:
+  explicit StageClock(std::vector<StageTime>& out) : out_(out), last_(std::chrono::steady_clock::now()) {}
+  void mark(const char* stage) {
+    const auto now = std::chrono::steady_clock::now();
+    out_.push_back({stage, std::chrono::duration<double>(now - last_).count()});
+    last_ = now;
+  }
+
+ private:
+  std::vector<StageTime>& out_;
+  std::chrono::steady_clock::time_point last_;
+};
+
 }  // namespace
 
 Expected<RenderResult> render(RenderSession& session, const RenderRequest& request) {
   if (request.quality == Quality::Reference) return render_reference_job(request);
   gpu::Context& ctx = session.gpu();
   RenderResult result;
-  PEM_TRY(probe_image, load_valid_probe(request.probe, result.notes));
+  StageClock clock(result.stages);
+  PEM_TRY(probe, session_probe(session, request.probe));
+  const Image& probe_image = probe->image;
+  result.notes.insert(result.notes.end(), probe->notes.begin(), probe->notes.end());
+  clock.mark("probe");
   const std::string scene_id = scene_key(request.scene, request.material_override);
   PEM_TRY(loaded_scene, device_scene(session, request, scene_id));
+  clock.mark("scene");
   const Scene& scene = loaded_scene->scene;
   for (auto& w : scene.warnings) result.notes.push_back("scene: " + w);
 
@@ -196,9 +232,10 @@ Expected<RenderResult> render(RenderSession& session, const RenderRequest& reque
   }
 
   const GpuMesh& mesh = loaded_scene->mesh;
-  PEM_TRY(pass, GBufferPass::create(ctx));
+  PEM_TRY(pass, session.gbuffer_pass());
   const SurfaceInputs inputs = surface_inputs(request);
-  PEM_TRY(gbuffer, pass.render(mesh, basis, inputs));
+  PEM_TRY(gbuffer, pass->render(mesh, basis, inputs));
+  clock.mark("gbuffer");
   ShadingOptions shading;
   shading.inputs = inputs;
   shading.glossiness = shading_glossiness(request);
@@ -210,6 +247,7 @@ Expected<RenderResult> render(RenderSession& session, const RenderRequest& reque
   if (inputs == SurfaceInputs::BaseColour && shading.glossiness.value >= 1.0) {
     // The mirror reads the probe itself in r: no regions, stacks or shadows.
     PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, probe_image, ProbeLighting{}, ShadowMaps{}, shading));
+    clock.mark("shading");
     result.frame = std::move(frame);
     result.notes.push_back("shading: mirror lookups in the probe, without visibility");
     return result;
@@ -225,19 +263,23 @@ Expected<RenderResult> render(RenderSession& session, const RenderRequest& reque
   params.pem.max_glossiness = range.max;
   const std::string lighting_key = lighting_cache_key(hash_probe_pixels(probe_image), params);
   PEM_TRY(built, session.lighting().get(ctx, probe_image, lighting_key, params));
+  clock.mark("lighting");
   if (!built->lights.note.empty()) result.notes.push_back("lights: " + built->lights.note);
   const size_t produced = built->lights.lights.size();
   PEM_TRY(positions, download_target(gbuffer.targets.colors[0]));
   PEM_TRY(normals, download_target(gbuffer.targets.colors[1]));
   const KeptLights kept = keep_contributing_lights(*built, positions, normals, basis.position, shading.rotation);
   const ProbeLighting& lighting = kept.lighting;
+  clock.mark("light culling");
   if (lighting.lights.lights.size() < produced)
     result.notes.push_back("lights: " + std::to_string(produced - lighting.lights.lights.size()) + " of " +
                            std::to_string(produced) + " add nothing to the visible surfaces and are skipped");
 
   if (request.visibility == VisibilitySource::RayTraced) {
     PEM_TRY(traced, traced_visibility(scene, probe_image, lighting.lights.lights, positions, normals, inputs, request));
+    clock.mark("traced visibility");
     PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, probe_image, lighting, ShadowMaps{}, shading, &traced));
+    clock.mark("shading");
     result.frame = std::move(frame);
     result.notes.push_back("shading: " + std::to_string(lighting.lights.lights.size()) +
                            " lights with ray-traced visibility, " + std::to_string(request.visibility_samples) +
@@ -259,7 +301,9 @@ Expected<RenderResult> render(RenderSession& session, const RenderRequest& reque
     for (const gpu::Buffer& b : rendered.depths) bytes += size_t(b.size());
     return std::pair<std::shared_ptr<const ShadowMaps>, size_t>(std::make_shared<ShadowMaps>(std::move(rendered)), bytes);
   }));
+  clock.mark("shadow maps");
   PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, probe_image, lighting, *maps, shading));
+  clock.mark("shading");
   result.frame = std::move(frame);
   result.notes.push_back("shading: " + std::to_string(lighting.lights.lights.size()) +
                          " lights with shadow maps of " + std::to_string(map_size) + "^2");

@@ -13,9 +13,16 @@
 
 namespace pem::api {
 
+// Wall time of one stage of a render, in the order the stages ran.
+struct StageTime {
+  std::string stage;
+  double seconds = 0.0;
+};
+
 struct RenderResult {
   Image frame;                     // RGBA linear radiance, alpha = coverage
   std::vector<std::string> notes;  // what was done to the inputs, for the log
+  std::vector<StageTime> stages;   // where the time went
   std::optional<double> noise_rel_rms;  // quality "reference": the frame's estimated relative RMS noise
 };
 

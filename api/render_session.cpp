@@ -7,4 +7,13 @@ Expected<std::unique_ptr<RenderSession>> RenderSession::create(gpu::Context& ctx
   return std::unique_ptr<RenderSession>(new RenderSession(ctx, std::move(lighting), options));
 }
 
+Expected<const GBufferPass*> RenderSession::gbuffer_pass() {
+  std::lock_guard lock(gbuffer_mutex_);
+  if (!gbuffer_) {
+    PEM_TRY(pass, GBufferPass::create(*ctx_));
+    gbuffer_.emplace(std::move(pass));
+  }
+  return &*gbuffer_;
+}
+
 }  // namespace pem::api

@@ -1,25 +1,31 @@
 #pragma once
-// What stays between renders in one process (the service, batch jobs, orbits): a probe's
-// lights and PEM stacks, scenes on the device, and shadow maps. Shadow maps depend on the
+// What stays between renders in one process (the service, batch jobs, orbits): decoded
+// probes, a probe's lights and PEM stacks, scenes on the device, shadow maps and the
+// G-buffer pipeline. Shadow maps depend on the
 // scene, the lights and their parameters but not on the camera, so a further view of a
 // scene under the same probe costs only its G-buffer and shading pass.
 #include <cstddef>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "cache/lru_cache.hpp"
 #include "core/expected.hpp"
+#include "frame/gbuffer_pass.hpp"
 #include "frame/gpu_mesh.hpp"
 #include "frame/shadow_pass.hpp"
 #include "gpu/context.hpp"
+#include "image/image.hpp"
 #include "lighting/probe_lighting.hpp"
 #include "scene/scene.hpp"
 
 namespace pem::api {
 
 struct SessionOptions {
+  size_t probe_bytes = size_t(512) << 20;
   size_t lighting_bytes = size_t(512) << 20;
   size_t scene_bytes = size_t(1) << 30;
   size_t shadow_bytes = size_t(1) << 30;
@@ -32,8 +38,14 @@ struct DeviceScene {
   GpuMesh mesh;  // empty for a scene without triangles
 };
 
+// A probe as decoded and validated, with what validation did to it.
+struct LoadedProbe {
+  Image image;
+  std::vector<std::string> notes;
+};
+
 struct SessionStats {
-  CacheStats lighting, scenes, shadows;
+  CacheStats probes, lighting, scenes, shadows;
 };
 
 class RenderSession {
@@ -41,20 +53,31 @@ class RenderSession {
   static Expected<std::unique_ptr<RenderSession>> create(gpu::Context& ctx, const SessionOptions& options = {});
 
   gpu::Context& gpu() const { return *ctx_; }
+  // Keyed by the probe file's path, size and modification time.
+  LruCache<LoadedProbe>& probes() { return probes_; }
   LightingCache& lighting() { return *lighting_; }
   // Keyed by the scene file's path, size and modification time (external buffers and
   // images a .gltf names are not checked) and the material override.
   LruCache<DeviceScene>& scenes() { return scenes_; }
   LruCache<ShadowMaps>& shadows() { return shadows_; }
-  SessionStats stats() const { return {lighting_->stats(), scenes_.stats(), shadows_.stats()}; }
+  // Made on first use: its pipeline's compilation is a large part of a small frame.
+  Expected<const GBufferPass*> gbuffer_pass();
+  SessionStats stats() const { return {probes_.stats(), lighting_->stats(), scenes_.stats(), shadows_.stats()}; }
 
  private:
   RenderSession(gpu::Context& ctx, std::unique_ptr<LightingCache> lighting, const SessionOptions& options)
-      : ctx_(&ctx), lighting_(std::move(lighting)), scenes_(options.scene_bytes), shadows_(options.shadow_bytes) {}
+      : ctx_(&ctx),
+        probes_(options.probe_bytes),
+        lighting_(std::move(lighting)),
+        scenes_(options.scene_bytes),
+        shadows_(options.shadow_bytes) {}
   gpu::Context* ctx_;
+  LruCache<LoadedProbe> probes_;
   std::unique_ptr<LightingCache> lighting_;
   LruCache<DeviceScene> scenes_;
   LruCache<ShadowMaps> shadows_;
+  std::mutex gbuffer_mutex_;
+  std::optional<GBufferPass> gbuffer_;
 };
 
 }  // namespace pem::api

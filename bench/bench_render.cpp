@@ -6,6 +6,7 @@
 //   bench_render [--views N] [--size S] [--quality Q]
 // Scenes: the built-in default, and the shared helmet (metallic-roughness, textures)
 // when ../shared is beside the repository.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -78,6 +79,7 @@ int main(int argc, char** argv) {
     request.probe = c.probe;
     request.width = request.height = size;
     double cold = 0.0, warm = 0.0;
+    std::vector<pem::api::StageTime> warm_stages;
     for (uint32_t v = 0; v <= views; ++v) {
       request.camera = orbit(c.camera, 0.05 * v);
       const auto t0 = std::chrono::steady_clock::now();
@@ -88,11 +90,19 @@ int main(int argc, char** argv) {
         return 1;
       }
       (v == 0 ? cold : warm) += t;
+      if (v == 0) continue;
+      for (const auto& s : result->stages) {
+        auto same = std::find_if(warm_stages.begin(), warm_stages.end(), [&](const auto& w) { return w.stage == s.stage; });
+        if (same == warm_stages.end()) warm_stages.push_back({s.stage, s.seconds / views});
+        else same->seconds += s.seconds / views;
+      }
     }
     warm /= std::max(views, 1u);
     const auto stats = (*session)->stats();
     std::printf("| %s | %.2f | %.2f | %.1f |\n", c.name.c_str(), cold, warm, cold / warm);
-    std::printf("    shadow maps: %llu builds, %llu hits; stacks: %llu builds\n",
+    std::printf("    warm stages (s, mean):");
+    for (const auto& s : warm_stages) std::printf(" %s %.3f;", s.stage.c_str(), s.seconds);
+    std::printf("\n    shadow maps: %llu builds, %llu hits; stacks: %llu builds\n",
                 (unsigned long long)stats.shadows.builds, (unsigned long long)stats.shadows.hits,
                 (unsigned long long)stats.lighting.builds);
   }

@@ -14,6 +14,12 @@
 namespace pem::cli {
 namespace {
 
+std::string seconds_text(double seconds) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f s", seconds);
+  return text;
+}
+
 constexpr const char* kRenderHelp =
     "usage: pemrender render [--request R.json] [--scene F] [--probe F] [--rotation DEG]\n"
     "                        [--size WxH] [--quality Q] [--lights N] [--samples N]\n"
@@ -162,6 +168,9 @@ int render_command(const Args& args) {
   auto result = api::render(**ctx, resolved);
   if (!result.ok()) return fail(result.error());
   for (const auto& note : result->notes) std::fprintf(stderr, "pemrender: %s\n", note.c_str());
+  std::string times;
+  for (const auto& s : result->stages) times += (times.empty() ? "" : ", ") + s.stage + " " + seconds_text(s.seconds);
+  if (!times.empty()) std::fprintf(stderr, "pemrender: time: %s\n", times.c_str());
 
   for (const auto& path : parsed->outputs) {
     auto format = format_of(path);

@@ -40,7 +40,7 @@ Expected<Image> render_background(gpu::Context& ctx, const Image& probe, Degrees
   params.rotation[0] = float(std::cos(r));
   params.rotation[1] = float(std::sin(r));
 
-  PEM_TRY(kernel, gpu::ComputeKernel::create(ctx, background_comp, 5, sizeof(BackgroundParams)));
+  PEM_TRY(kernel, ctx.kernel(background_comp, 5, sizeof(BackgroundParams)));
   PEM_TRY(texels, gpu::upload_probe(ctx, probe));
   params.probe[0] = texels.floats_per_buffer();
   const size_t pixel_count = size_t(camera.width) * camera.height;
@@ -52,7 +52,7 @@ Expected<Image> render_background(gpu::Context& ctx, const Image& probe, Degrees
     const auto probe_bindings = texels.bindings();
     const std::array<const gpu::Buffer*, 5> bindings{probe_bindings[0], probe_bindings[1], probe_bindings[2],
                                                      probe_bindings[3], &frame};
-    recorded = kernel.record(cmd, arena, bindings, gpu::push_bytes(params), (camera.width + 7) / 8,
+    recorded = kernel->record(cmd, arena, bindings, gpu::push_bytes(params), (camera.width + 7) / 8,
                              (camera.height + 7) / 8);
   }));
   PEM_CHECK(recorded);

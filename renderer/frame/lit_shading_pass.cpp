@@ -158,7 +158,7 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
   params.counts[3] = shading.inputs == SurfaceInputs::MetallicRoughness ? 0u : 1u;
 
   constexpr uint32_t kBindings = 13 + gpu::kProbeBufferCount;
-  PEM_TRY(kernel, gpu::ComputeKernel::create(ctx, shade_lit_comp, kBindings, sizeof(LitParams)));
+  PEM_TRY(kernel, ctx.kernel(shade_lit_comp, kBindings, sizeof(LitParams)));
   std::array<gpu::Buffer, 6> targets;
   for (gpu::Buffer& target : targets) {
     PEM_TRY(buffer, gpu::Buffer::create(ctx, pixels * 16));
@@ -200,7 +200,7 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
           &targets[0],       &targets[1],       &targets[2],       &targets[3], &targets[4], &targets[5],
           &depths,           &frame_buffer,     &pem_texels,       &pem_table,  &variances,  &out,
           probe_bindings[0], probe_bindings[1], probe_bindings[2], probe_bindings[3], &traced};
-      recorded = kernel.record(cmd, arena, bindings, gpu::push_bytes(batch), (camera.width + 7) / 8,
+      recorded = kernel->record(cmd, arena, bindings, gpu::push_bytes(batch), (camera.width + 7) / 8,
                                (camera.height + 7) / 8);
     }
   }));

@@ -7,6 +7,7 @@
 #include <optional>
 #include <cstring>
 
+#include "gpu/compute_kernel.hpp"
 #include "gpu/vk_result.hpp"
 
 namespace pem::gpu {
@@ -191,6 +192,7 @@ Expected<std::unique_ptr<Context>> Context::create(const ContextOptions& options
 }
 
 Context::~Context() {
+  kernels_.clear();
   if (device_) {
     vkDeviceWaitIdle(device_);
     vkDestroyCommandPool(device_, command_pool_, nullptr);
@@ -269,6 +271,17 @@ std::vector<ValidationMessage> Context::take_validation_messages() {
 void Context::add_validation_message(ValidationMessage message) {
   std::lock_guard lock(messages_mutex_);
   messages_.push_back(std::move(message));
+}
+
+Expected<std::shared_ptr<const ComputeKernel>> Context::kernel(std::span<const uint32_t> spirv, uint32_t buffer_count,
+                                                                uint32_t push_constant_bytes) {
+  const auto key = std::make_tuple(spirv.data(), spirv.size(), buffer_count, push_constant_bytes);
+  std::lock_guard lock(kernels_mutex_);
+  if (auto found = kernels_.find(key); found != kernels_.end()) return found->second;
+  PEM_TRY(made, ComputeKernel::create(*this, spirv, buffer_count, push_constant_bytes));
+  auto kept = std::make_shared<const ComputeKernel>(std::move(made));
+  kernels_.emplace(key, kept);
+  return kept;
 }
 
 }  // namespace pem::gpu

@@ -4,9 +4,12 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
+#include <span>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <vulkan/vulkan.h>
@@ -14,6 +17,8 @@
 #include "core/expected.hpp"
 
 namespace pem::gpu {
+
+class ComputeKernel;
 
 struct ContextOptions {
   bool validation = false;     // enable VK_LAYER_KHRONOS_validation and capture its messages
@@ -64,6 +69,12 @@ class Context {
   std::vector<ValidationMessage> take_validation_messages();
   void add_validation_message(ValidationMessage message);
 
+  // The compute kernel of an embedded shader, compiled on first use and kept while the
+  // context lives: on a software rasteriser compiling the shading kernel costs as much as
+  // a small frame. `spirv` must outlive the context (the embedded shaders are static).
+  Expected<std::shared_ptr<const ComputeKernel>> kernel(std::span<const uint32_t> spirv, uint32_t buffer_count,
+                                                        uint32_t push_constant_bytes);
+
  private:
   Context() = default;
 
@@ -81,6 +92,8 @@ class Context {
   std::mutex queue_mutex_;
   std::mutex messages_mutex_;
   std::vector<ValidationMessage> messages_;
+  std::mutex kernels_mutex_;
+  std::map<std::tuple<const uint32_t*, size_t, uint32_t, uint32_t>, std::shared_ptr<const ComputeKernel>> kernels_;
 };
 
 }  // namespace pem::gpu

@@ -382,10 +382,10 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
                                         device_bytes));
   PEM_TRY(base_tab_buffer, make_buffer(ctx, fast ? source_table(base_w, base_h) : std::vector<float>{}, device_bytes));
 
-  PEM_TRY(level0_kernel, gpu::ComputeKernel::create(ctx, pem_level0_comp, 7, sizeof(Level0Push)));
-  PEM_TRY(downsample_kernel, gpu::ComputeKernel::create(ctx, pem_downsample_comp, 4, sizeof(DownsamplePush)));
-  PEM_TRY(filter_kernel, gpu::ComputeKernel::create(ctx, pem_filter_comp, 6, sizeof(FilterPush)));
-  PEM_TRY(exact_kernel, gpu::ComputeKernel::create(ctx, pem_exact_comp, kMaxBindings, sizeof(ExactPush)));
+  PEM_TRY(level0_kernel, ctx.kernel(pem_level0_comp, 7, sizeof(Level0Push)));
+  PEM_TRY(downsample_kernel, ctx.kernel(pem_downsample_comp, 4, sizeof(DownsamplePush)));
+  PEM_TRY(filter_kernel, ctx.kernel(pem_filter_comp, 6, sizeof(FilterPush)));
+  PEM_TRY(exact_kernel, ctx.kernel(pem_exact_comp, kMaxBindings, sizeof(ExactPush)));
 
   // Passes, in order, with their dispatches.
   std::deque<Pass> passes;  // stable addresses: dispatches point at their buffers
@@ -399,7 +399,7 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
     PEM_CHECK(pass.upload(ctx));
     const Level0Push push{probe.width, probe.height, probe_buffers.floats_per_buffer(), factor, base_w, 0};
     const auto probe_bindings = probe_buffers.bindings();
-    schedule(make_dispatch(level0_kernel,
+    schedule(make_dispatch(*level0_kernel,
                            {probe_bindings[0], probe_bindings[1], probe_bindings[2], probe_bindings[3], &levels_buffer,
                             &pass.job_buffer, &pass.group_buffer},
                            push, offsetof(Level0Push, group_base)),
@@ -410,7 +410,7 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
     PEM_CHECK(pass.upload(ctx));
     const FilterPush push{t.width, t.height, ref.row_base, ref.shift_base, ref.offset_base,
                           ref.frac_base, ref.pre_base, ref.post_base, 0};
-    schedule(make_dispatch(filter_kernel, {&in, &out, &pass.job_buffer, &pass.group_buffer, &itab_buffer, &ftab_buffer},
+    schedule(make_dispatch(*filter_kernel, {&in, &out, &pass.job_buffer, &pass.group_buffer, &itab_buffer, &ftab_buffer},
                            push, offsetof(FilterPush, group_base)),
              pass.group_cost, 0.0, submits, pending, evaluations);
     return ok_status();
@@ -438,7 +438,7 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
         const uint32_t bands = pass.bands(pass.group_job[g]);
         cost[g] = band < bands ? pass.group_cost[g] / bands : 0.0;
       }
-      schedule(make_dispatch(exact_kernel,
+      schedule(make_dispatch(*exact_kernel,
                              {src[0], src[1], src[2], src[3], &levels_buffer, &pass.job_buffer, &pass.group_buffer,
                               &tab, &pass.norm_buffer, &pass.moment_buffer},
                              push, offsetof(ExactPush, group_base)),
@@ -470,7 +470,7 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
           pass.add(make_job(down_placed[k][i], in_placed[i].offset, in_placed[i].fp, 0));
         PEM_CHECK(pass.upload(ctx));
         const DownsamplePush push{above.width, above.height, 0};
-        schedule(make_dispatch(downsample_kernel, {in_buffer, &down_buffer, &pass.job_buffer, &pass.group_buffer}, push,
+        schedule(make_dispatch(*downsample_kernel, {in_buffer, &down_buffer, &pass.job_buffer, &pass.group_buffer}, push,
                                offsetof(DownsamplePush, group_base)),
                  pass.group_cost, 0.0, submits, pending, evaluations);
         in_buffer = &down_buffer;

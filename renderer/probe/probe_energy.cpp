@@ -35,8 +35,8 @@ Expected<RadiantEnergy> probe_energy_gpu(gpu::Context& ctx, const Image& probe) 
     uint32_t row_count;
   } total_params{probe.height};
 
-  PEM_TRY(rows_kernel, gpu::ComputeKernel::create(ctx, probe_energy_rows_comp, 2, sizeof(RowParams)));
-  PEM_TRY(total_kernel, gpu::ComputeKernel::create(ctx, probe_energy_total_comp, 2, sizeof(TotalParams)));
+  PEM_TRY(rows_kernel, ctx.kernel(probe_energy_rows_comp, 2, sizeof(RowParams)));
+  PEM_TRY(total_kernel, ctx.kernel(probe_energy_total_comp, 2, sizeof(TotalParams)));
   PEM_TRY(texels, gpu::upload_buffer(ctx, std::span<const float>(probe.pixels)));
   PEM_TRY(rows, gpu::Buffer::create(ctx, probe.height * 4 * sizeof(float)));
   PEM_TRY(total, gpu::Buffer::create(ctx, 4 * sizeof(float)));
@@ -46,8 +46,8 @@ Expected<RadiantEnergy> probe_energy_gpu(gpu::Context& ctx, const Image& probe) 
   PEM_CHECK(ctx.submit_and_wait([&](VkCommandBuffer cmd) {
     const std::array<const gpu::Buffer*, 2> row_bindings{&texels, &rows};
     const std::array<const gpu::Buffer*, 2> total_bindings{&rows, &total};
-    recorded = rows_kernel.record(cmd, arena, row_bindings, gpu::push_bytes(row_params), probe.height);
-    if (recorded.ok()) recorded = total_kernel.record(cmd, arena, total_bindings, gpu::push_bytes(total_params), 1);
+    recorded = rows_kernel->record(cmd, arena, row_bindings, gpu::push_bytes(row_params), probe.height);
+    if (recorded.ok()) recorded = total_kernel->record(cmd, arena, total_bindings, gpu::push_bytes(total_params), 1);
   }));
   PEM_CHECK(recorded);
   PEM_TRY(sum, total.download_as<float>(4));
