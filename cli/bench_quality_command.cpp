@@ -1,7 +1,8 @@
 // `pemrender bench quality`: error against time and memory for a sweep of PEM settings and
 // reference-tracer sample counts on the reference cases, and the PEM renderer's speed-up
-// over the tracer at the error of the `balanced` preset. Writes quality.json, quality.md
-// and quality.png.
+// over the tracer at the error of the `balanced` preset, and the front of configurations
+// across the Lambert cases the presets are chosen on. Writes quality.json, quality.md and
+// quality.png.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -43,11 +44,12 @@ constexpr const char* kHelp =
     "Renders every case JSON in DIR (default ../shared/reference/cases; scene and probe\n"
     "relative to the parent of reference/, reference EXR beside the JSON) over a sweep:\n"
     "the PEM renderer at lights 1,4,16,64,128,256 x shadow maps 256..2048 x filter fast,exact,\n"
-    "the balanced preset, and the reference tracer at 16,64,256,1024 samples (--quick:\n"
+    "the draft, balanced and high presets, and the reference tracer at 16,64,256,1024 samples (--quick:\n"
     "lights 4,16,64,128, maps 512,1024, fast; samples 16,64,256). Each point: cold time (fresh\n"
     "session), warm time (the same request again on it), peak RSS increase, relative RMSE\n"
     "and mean LDR-FLIP against the reference. Writes OUT/quality.json, quality.md and\n"
-    "quality.png (default OUT: bench-quality). --case keeps only the named cases.\n"
+    "quality.png (default OUT: bench-quality), with each configuration's worst error and\n"
+    "summed time over the Lambert cases and their front. --case keeps only the named cases.\n"
     "--decompose [--samples-visibility M] [--samples-reference S]: instead of the sweep,\n"
     "the error decomposition at the balanced and high presets: (a) the preset, (b) the\n"
     "exact PEM filter, (c) ray-traced visibility (M rays per light and pixel, default 64),\n"
@@ -148,6 +150,7 @@ struct Case {
   json request;   // the case as read
   Image reference;
   api::CompareMask mask = api::CompareMask::Covered;
+  bool lambert = false;  // the Lambert override: the cases the error targets speak of
 };
 
 Expected<json> read_json(const fs::path& path) {
@@ -190,6 +193,7 @@ Expected<Case> load_case(const fs::path& file) {
                           std::to_string(parsed->width) + "x" + std::to_string(parsed->height));
   c.reference = std::move(*ref);
   c.mask = parsed->background == api::BackgroundMode::Probe ? api::CompareMask::All : api::CompareMask::Covered;
+  c.lambert = parsed->material_override == api::MaterialOverride::Lambert;
   // cases/x.json -> reference/ -> the folder that holds assets/
   c.base = fs::absolute(file).parent_path().parent_path().parent_path();
   c.request = std::move(j);
@@ -219,7 +223,7 @@ Expected<std::vector<Case>> load_cases(const Options& o) {
 
 struct Point {
   bool reference = false;   // the reference tracer, else the PEM renderer
-  bool preset = false;      // the balanced preset as it is
+  std::string preset;       // a preset as it is (draft, balanced, high); empty: the point's own knobs
   uint32_t lights = 0, map = 0, samples = 0;
   PemFilter filter = PemFilter::Fast;
   double cold_s = NAN, warm_s = NAN, error = NAN, coverage_mismatch = NAN, flip = NAN;
@@ -238,8 +242,8 @@ json point_request(const Case& c, const Point& p) {
     j["quality"] = "reference";
     j["samples"] = p.samples;
   } else {
-    j["quality"] = "balanced";
-    if (!p.preset) {
+    j["quality"] = p.preset.empty() ? "balanced" : p.preset;
+    if (p.preset.empty()) {
       j["lights"] = p.lights;
       j["shadow_map_size"] = p.map;
       j["pem_filter"] = filter_name(p.filter);
@@ -265,7 +269,11 @@ void run_point(gpu::Context& ctx, const Case& c, Point& p) {
   const uint64_t lifetime_peak = lifetime_peak_rss();
   const PeakWindow window = open_peak_window();
   auto t0 = std::chrono::steady_clock::now();
-  auto session = api::RenderSession::create(ctx);
+  // Room for the largest point's maps (256 lights at 2048^2: 4 GiB), so every warm frame
+  // measures a further view that reuses them; the session's default keeps 1 GiB.
+  api::SessionOptions session_options;
+  session_options.shadow_bytes = size_t(8) << 30;
+  auto session = api::RenderSession::create(ctx, session_options);
   if (!session.ok()) {
     p.failure = session.error().message;
     p.failure_code = session.error().code;
@@ -302,7 +310,7 @@ void run_point(gpu::Context& ctx, const Case& c, Point& p) {
 std::string describe(const Point& p) {
   char text[96];
   if (p.reference) std::snprintf(text, sizeof text, "reference %u spp", p.samples);
-  else if (p.preset) std::snprintf(text, sizeof text, "balanced preset");
+  else if (!p.preset.empty()) std::snprintf(text, sizeof text, "%s preset", p.preset.c_str());
   else std::snprintf(text, sizeof text, "pem %u lights, %u maps, %s", p.lights, p.map, filter_name(p.filter));
   return text;
 }
@@ -327,7 +335,7 @@ std::vector<TimeError> tracer_curve(const std::vector<Point>& points) {
 CaseSummary summarise(const std::vector<Point>& points) {
   CaseSummary s;
   for (const auto& p : points)
-    if (p.preset && p.failure.empty()) {
+    if (p.preset == "balanced" && p.failure.empty()) {
       s.error = p.error;
       s.warm_s = p.warm_s;
       s.cold_s = p.cold_s;
@@ -374,9 +382,9 @@ json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr
 
 json point_json(const Point& p) {
   json j = {{"renderer", p.reference ? "reference" : "pem"}};
-  if (p.preset) j["preset"] = "balanced";
+  if (!p.preset.empty()) j["preset"] = p.preset;
   if (p.reference) j["samples"] = p.samples;
-  if (!p.reference && !p.preset) {
+  if (!p.reference && p.preset.empty()) {
     j["lights"] = p.lights;
     j["shadow_map_size"] = p.map;
     j["pem_filter"] = filter_name(p.filter);
@@ -411,6 +419,44 @@ std::pair<double, size_t> geomean_speedup(const std::vector<CaseSummary>& summar
   return {n ? std::exp(log_sum / double(n)) : NAN, n};
 }
 
+// One configuration (a preset, or lights x maps x filter) over every Lambert case: a
+// renderer serves every scene with one setting, so the presets are chosen on this front
+// (the worst case's error against the summed warm time), not on any one case's.
+struct Configuration {
+  std::string label, preset;
+  double worst = 0, log_sum = 0, warm_s = 0, cold_s = 0;
+  size_t cases = 0;
+  bool on_front = false;
+};
+
+std::vector<Configuration> across_lambert_cases(const Results& r) {
+  std::vector<Configuration> rows;
+  size_t lambert_cases = 0;
+  for (size_t i = 0; i < r.points.size(); ++i) {
+    if (!r.cases[i]->lambert) continue;
+    ++lambert_cases;
+    for (const Point& p : r.points[i]) {
+      if (p.reference || !p.failure.empty() || !(p.error > 0)) continue;
+      const std::string label = !p.preset.empty() ? p.preset + " preset"
+                                                  : std::to_string(p.lights) + " lights, " + std::to_string(p.map) +
+                                                        "² maps, " + filter_name(p.filter);
+      auto row = std::find_if(rows.begin(), rows.end(), [&](const Configuration& c) { return c.label == label; });
+      if (row == rows.end()) row = rows.insert(rows.end(), Configuration{label, p.preset});
+      row->worst = std::max(row->worst, p.error);
+      row->log_sum += std::log(p.error);
+      row->warm_s += p.warm_s;
+      row->cold_s += p.cold_s;
+      ++row->cases;
+    }
+  }
+  std::erase_if(rows, [&](const Configuration& c) { return c.cases != lambert_cases || lambert_cases == 0; });
+  std::sort(rows.begin(), rows.end(), [](const Configuration& a, const Configuration& b) { return a.warm_s < b.warm_s; });
+  std::vector<TimeError> front_points;
+  for (const auto& c : rows) front_points.push_back({c.warm_s, c.worst});
+  for (size_t i : pareto_front(front_points)) rows[i].on_front = true;
+  return rows;
+}
+
 json results_json(const Results& r) {
   json cases = json::array();
   std::vector<CaseSummary> summaries;
@@ -438,6 +484,17 @@ json results_json(const Results& r) {
                      {"summary", summary}});
   }
   const auto [geomean, n] = geomean_speedup(summaries);
+  json across = json::array();
+  for (const auto& c : across_lambert_cases(r)) {
+    json row = {{"configuration", c.label},
+                {"worst_rel_rmse", c.worst},
+                {"geomean_rel_rmse", std::exp(c.log_sum / double(c.cases))},
+                {"warm_s_sum", c.warm_s},
+                {"cold_s_sum", c.cold_s},
+                {"on_front", c.on_front}};
+    if (!c.preset.empty()) row["preset"] = c.preset;
+    across.push_back(row);
+  }
   return {{"date", r.date},
           {"machine", r.machine},
           {"device", r.device},
@@ -446,6 +503,7 @@ json results_json(const Results& r) {
                     "on that session; speed-ups compare PEM warm with reference-tracer warm"},
           {"memory", r.memory_method},
           {"cases", cases},
+          {"across_lambert_cases", across},
           {"summary", {{"speedup_geomean", finite_or_null(geomean)}, {"speedup_cases", n}}}};
 }
 
@@ -472,10 +530,10 @@ std::string results_markdown(const Results& r) {
        << "| renderer | lights | maps | filter | samples | error | FLIP | cold s | warm s | peak MiB |\n"
        << "|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& p : r.points[i]) {
-      md << "| " << (p.reference ? "reference" : p.preset ? "PEM balanced preset" : "PEM") << " | "
-         << (p.reference || p.preset ? "" : std::to_string(p.lights)) << " | "
-         << (p.reference || p.preset ? "" : std::to_string(p.map)) << " | "
-         << (p.reference || p.preset ? "" : filter_name(p.filter)) << " | "
+      const bool knobs = !p.reference && p.preset.empty();
+      md << "| " << (p.reference ? "reference" : knobs ? "PEM" : "PEM " + p.preset + " preset") << " | "
+         << (knobs ? std::to_string(p.lights) : "") << " | " << (knobs ? std::to_string(p.map) : "") << " | "
+         << (knobs ? filter_name(p.filter) : "") << " | "
          << (p.reference ? std::to_string(p.samples) : "") << " | ";
       if (!p.failure.empty()) {
         md << "failed: " << p.failure << " | | | | |\n";
@@ -512,6 +570,19 @@ std::string results_markdown(const Results& r) {
   const auto [geomean, n] = geomean_speedup(summaries);
   md << "\nGeometric mean of the speed-ups over the " << n << " case(s) where the tracer's error–time curve "
      << "crosses the balanced error (log–log interpolation): " << fmt("%.1f×", geomean) << ".\n";
+  const auto across = across_lambert_cases(r);
+  if (!across.empty()) {
+    md << "\n## Across the Lambert cases: one configuration for every scene\n\n"
+       << "Each PEM configuration measured on every Lambert case: its worst and geometric-mean error over them, and "
+          "its warm and cold times summed over them. Front (●): no other configuration has both a lower worst error "
+          "and a lower summed warm time.\n\n"
+       << "| configuration | worst error | geometric mean error | warm s, summed | cold s, summed | front |\n"
+       << "|---|---|---|---|---|---|\n";
+    for (const auto& c : across)
+      md << "| " << (c.preset.empty() ? c.label : "**" + c.label + "**") << " | " << fmt("%.2f %%", 100 * c.worst)
+         << " | " << fmt("%.2f %%", 100 * std::exp(c.log_sum / double(c.cases))) << " | " << fmt("%.3f", c.warm_s)
+         << " | " << fmt("%.2f", c.cold_s) << " | " << (c.on_front ? "●" : "") << " |\n";
+  }
   return md.str();
 }
 
@@ -783,9 +854,11 @@ int bench_command(const Args& args) {
   bool failed = false;
   for (const Case& c : *cases) {
     std::vector<Point> points;
-    Point preset;
-    preset.preset = true;
-    points.push_back(preset);
+    for (const char* name : {"draft", "balanced", "high"}) {
+      Point preset;
+      preset.preset = name;
+      points.push_back(preset);
+    }
     for (PemFilter f : sweep.filters)
       for (uint32_t map : sweep.maps)
         for (uint32_t lights : sweep.lights) {

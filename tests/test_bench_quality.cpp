@@ -226,8 +226,8 @@ TEST(BenchQuality, EndToEndTinyCaseListsEveryPointWithFiniteErrors) {
   const auto j = nlohmann::json::parse(in);
   ASSERT_EQ(j["cases"].size(), 1u);
   const auto& points = j["cases"][0]["points"];
-  // The balanced preset, one PEM point, two tracer sample counts.
-  ASSERT_EQ(points.size(), 4u);
+  // The three presets, one PEM point, two tracer sample counts.
+  ASSERT_EQ(points.size(), 6u);
   size_t pem = 0, reference = 0;
   for (const auto& p : points) {
     ASSERT_TRUE(p["rel_rmse"].is_number()) << p.dump();
@@ -240,8 +240,18 @@ TEST(BenchQuality, EndToEndTinyCaseListsEveryPointWithFiniteErrors) {
     EXPECT_FALSE(p.contains("failed"));
     (p["renderer"] == "pem" ? pem : reference) += 1;
   }
-  EXPECT_EQ(pem, 2u);
+  EXPECT_EQ(pem, 4u);
   EXPECT_EQ(reference, 2u);
+  // The one Lambert case: each PEM configuration once, its worst error that case's error.
+  const auto& across = j["across_lambert_cases"];
+  ASSERT_EQ(across.size(), 4u);
+  size_t on_front = 0;
+  for (const auto& c : across) {
+    EXPECT_GT(c["worst_rel_rmse"].get<double>(), 0.0) << c.dump();
+    EXPECT_NEAR(c["worst_rel_rmse"].get<double>(), c["geomean_rel_rmse"].get<double>(), 1e-12) << c.dump();
+    on_front += c["on_front"].get<bool>();
+  }
+  EXPECT_GE(on_front, 1u);
   EXPECT_TRUE(j["cases"][0]["summary"]["balanced_rel_rmse"].is_number());
   EXPECT_TRUE(j["cases"][0]["summary"].contains("tracer_time_kind"));
   EXPECT_TRUE(j["device"]["name"].is_string());

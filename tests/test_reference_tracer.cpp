@@ -14,6 +14,8 @@
 #include <nlohmann/json.hpp>
 #include <gtest/gtest.h>
 
+#include "embree_scene.hpp"
+#include "frame/camera.hpp"
 #include "image/image_io.hpp"
 #include "probe/equirect.hpp"
 #include "reference_job.hpp"
@@ -384,6 +386,53 @@ CyclesCase load_case(const pem::api::RenderRequest& r) {
   return c;
 }
 
+// Whether two triangles that meet carry different UVs or normals at a corner they share:
+// a seam, where what the surface shows jumps without any depth edge.
+bool seam_between(const pem::Scene& scene, uint32_t a, uint32_t b) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const uint32_t va = scene.indices[3 * size_t(a) + size_t(i)], vb = scene.indices[3 * size_t(b) + size_t(j)];
+      if (va == vb || scene.positions[va] != scene.positions[vb]) continue;
+      if (glm::distance(scene.uv0[va], scene.uv0[vb]) > 1e-6f) return true;
+      if (glm::dot(glm::normalize(scene.normals[va]), glm::normalize(scene.normals[vb])) < 0.9999f) return true;
+    }
+  return false;
+}
+
+// Cycles spreads a pixel's samples about its centre (every one within about 0.01 px: the
+// reference set's README); the tracer shoots the centre. Where the samples reach across a
+// discontinuity of what the pixel shows, the two see different things however many samples
+// they take: rays at that radius around the centre that miss, that hit a point off the centre hit's triangle plane by more
+// than the footprint's own width (a crease or curvature stays within it), or that hit a
+// triangle across a UV or normal seam mark the pixel.
+bool footprint_crosses_discontinuity(const pem::reference::EmbreeScene& rt, const pem::Scene& scene,
+                                     const pem::CameraBasis& c, uint32_t x, uint32_t y) {
+  constexpr double kRadius = 0.01;  // pixels
+  const auto ray = [&](double dx, double dy) {
+    const double nx = 2.0 * (x + 0.5 + dx) / c.width - 1.0, ny = 1.0 - 2.0 * (y + 0.5 + dy) / c.height;
+    return pem::Direction(glm::normalize(c.forward + nx * c.tan_half_x * c.right + ny * c.tan_half_y * c.up));
+  };
+  const auto point = [&](const pem::reference::RayHit& h) {
+    glm::dvec3 p(0.0);
+    const double w[3] = {1.0 - h.u - h.v, h.u, h.v};
+    for (int k = 0; k < 3; ++k) p += w[k] * glm::dvec3(scene.positions[scene.indices[3 * size_t(h.triangle) + size_t(k)]]);
+    return p;
+  };
+  const auto centre = rt.intersect(c.position, ray(0, 0));
+  if (!centre) return false;
+  const auto corner = [&](int k) { return glm::dvec3(scene.positions[scene.indices[3 * size_t(centre->triangle) + size_t(k)]]); };
+  const glm::dvec3 p = point(*centre);
+  const glm::dvec3 plane = glm::normalize(glm::cross(corner(1) - corner(0), corner(2) - corner(0)));
+  const double width = glm::length(p - c.position) * kRadius * 2.0 * c.tan_half_y / c.height;
+  for (int k = 0; k < 8; ++k) {
+    const double angle = k * std::numbers::pi / 4;
+    const auto h = rt.intersect(c.position, ray(kRadius * std::cos(angle), kRadius * std::sin(angle)));
+    if (!h || std::abs(glm::dot(point(*h) - p, plane)) > width) return true;
+    if (h->triangle != centre->triangle && seam_between(scene, centre->triangle, h->triangle)) return true;
+  }
+  return false;
+}
+
 TEST_P(ReferenceTracerAgainstCycles, MatchesTheCyclesImageWithinItsNoise) {
   PEM_REQUIRE_SHARED();
   const auto shared = pem::testing::shared_dir();
@@ -414,42 +463,49 @@ TEST_P(ReferenceTracerAgainstCycles, MatchesTheCyclesImageWithinItsNoise) {
   ASSERT_EQ(ref->channels, 4u);
 
   // Over the pixels the reference covers (every pixel with a probe background), leaving out
-  // those whose coverage the two disagree on (README: edge mismatch).
-  std::vector<double> squared_errors;  // per pixel, summed over RGB
-  double sum = 0;
-  size_t mismatched = 0;
+  // those whose coverage the two disagree on (README: edge mismatch); the bound holds
+  // without the pixels whose Cycles footprint crosses a discontinuity, the full figure is shown.
+  auto rt = pem::reference::EmbreeScene::build(cycles.scene, false);
+  ASSERT_TRUE(rt.ok()) << rt.error().message;
+  double se_all = 0, se_kept = 0, sum_all = 0, sum_kept = 0;
+  size_t mismatched = 0, covered = 0, straddling = 0;
   for (uint32_t y = 0; y < ref->height; ++y)
     for (uint32_t x = 0; x < ref->width; ++x) {
       const float a_ref = ref->at(x, y)[3], a_test = test.at(x, y)[3];
       const bool mismatch = std::abs(a_ref - a_test) > 0.5f;
       mismatched += mismatch;
       if (mismatch || !(all_pixels || a_ref > 0.99f)) continue;
-      double se = 0;
+      double se = 0, value = 0;
       for (int c = 0; c < 3; ++c) {
         se += std::pow(double(test.at(x, y)[c]) - ref->at(x, y)[c], 2);
-        sum += ref->at(x, y)[c];
+        value += ref->at(x, y)[c];
       }
-      squared_errors.push_back(se);
+      ++covered;
+      se_all += se;
+      sum_all += value;
+      if (footprint_crosses_discontinuity(*rt, cycles.scene, cycles.camera, x, y)) {
+        ++straddling;
+        continue;
+      }
+      se_kept += se;
+      sum_kept += value;
     }
-  ASSERT_FALSE(squared_errors.empty());
-  const double values = 3.0 * double(squared_errors.size());
-  const auto rel_rmse = [&](size_t from) {
-    double se = 0;
-    for (size_t i = from; i < squared_errors.size(); ++i) se += squared_errors[i];
-    return std::sqrt(se / (values - 3.0 * double(from))) / (sum / values);
+  ASSERT_GT(covered, straddling);
+  const auto rel_rmse = [](double se, double sum, size_t pixels) {
+    return std::sqrt(se / (3.0 * double(pixels))) / (sum / (3.0 * double(pixels)));
   };
-  // Cycles' 0.01 px footprint straddles a depth edge inside the silhouette at a handful of
-  // pixel centres and mixes both sides (and a sun's edge in a mirror); the worst 0.1 % of the
-  // pixels, those, are left out of the bound and shown in the full figure.
-  std::sort(squared_errors.begin(), squared_errors.end(), std::greater<>());
-  const double full = rel_rmse(0), trimmed = rel_rmse(squared_errors.size() / 1000);
+  const double full = rel_rmse(se_all, sum_all, covered), kept = rel_rmse(se_kept, sum_kept, covered - straddling);
   const double bound = std::max(0.015, 3.0 * case_noise);
   const double mismatch_fraction = double(mismatched) / (double(ref->width) * ref->height);
-  std::printf("%s: relRMSE %.3f%% without the worst 0.1%% of pixels, %.3f%% with them (bound %.3f%%); "
-              "tracer noise %.3f%%, Cycles noise %.3f%%; coverage mismatch %.3f%%; %u samples, %.1f s\n",
-              GetParam().c_str(), 100 * trimmed, 100 * full, 100 * bound, 100 * traced->noise_rel_rms,
-              100 * case_noise, 100 * mismatch_fraction, traced->samples, seconds);
-  EXPECT_LE(trimmed, bound);
+  std::printf("%s: relRMSE %.3f%% without the %zu pixels (%.2f%%) whose footprint crosses a discontinuity, %.3f%% with "
+              "them (bound %.3f%%); tracer noise %.3f%%, Cycles noise %.3f%%; coverage mismatch %.3f%%; %u samples, "
+              "%.1f s\n",
+              GetParam().c_str(), 100 * kept, straddling, 100.0 * double(straddling) / double(covered), 100 * full,
+              100 * bound, 100 * traced->noise_rel_rms, 100 * case_noise, 100 * mismatch_fraction, traced->samples,
+              seconds);
+  EXPECT_LE(kept, bound);
+  // The bound still speaks for 99 % of the covered pixels.
+  EXPECT_LT(double(straddling), 0.01 * double(covered));
   EXPECT_LT(mismatch_fraction, 0.005);
 }
 
