@@ -9,6 +9,7 @@
 #include "frame/lit_shading_pass.hpp"
 #include "frame/shadow_pass.hpp"
 #include "gpu_test.hpp"
+#include "test_scenes.hpp"
 #include "lighting/probe_lighting.hpp"
 #include "shading/material_model.hpp"
 
@@ -183,24 +184,13 @@ TEST_F(GpuTest, UnlitMaterialShowsItsBaseColour) {
   EXPECT_FLOAT_EQ(p[2], 0.75f);
 }
 
-// A 2 x 1 texture: left texel opaque, right texel transparent.
-pem::Texture half_transparent() {
-  pem::Texture t;
-  t.width = 2;
-  t.height = 1;
-  t.rgba8 = {255, 255, 255, 255, 255, 255, 255, 0};
-  t.sampler.mag_filter = t.sampler.min_filter = pem::Sampler::Filter::Nearest;
-  t.sampler.wrap_s = t.sampler.wrap_t = pem::Sampler::Wrap::Clamp;
-  return t;
-}
-
 TEST_F(GpuTest, AlphaMaskCutsTheSurfaceOutWhereAlphaIsBelowTheCutoff) {
   auto probe = pem::Image::make(64, 32, 3, 1.0f);
   pem::Material m;
   m.alpha_mode = pem::AlphaMode::Mask;
   m.base_color_texture.texture = 0;
   auto scene = facing_square(m);
-  scene.textures = {half_transparent()};
+  scene.textures = {pem::testing::half_transparent_texture()};
   const auto shaded = shade_model(gpu(), scene, probe);
   EXPECT_EQ(shaded.frame.at(8, 16)[3], 1.0f);   // left half: opaque
   EXPECT_EQ(shaded.frame.at(24, 16)[3], 0.0f);  // right half: cut out
@@ -211,7 +201,7 @@ TEST_F(GpuTest, OpaqueMaterialIgnoresTextureAlpha) {
   pem::Material m;
   m.base_color_texture.texture = 0;
   auto scene = facing_square(m);
-  scene.textures = {half_transparent()};
+  scene.textures = {pem::testing::half_transparent_texture()};
   const auto shaded = shade_model(gpu(), scene, probe);
   EXPECT_EQ(shaded.frame.at(24, 16)[3], 1.0f);
 }

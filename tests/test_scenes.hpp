@@ -34,4 +34,16 @@ inline Scene finish_scene(Scene s) {
   return s;
 }
 
+// A 2 x 1 texture, nearest-filtered and clamped: left texel opaque white, right texel
+// transparent.
+inline Texture half_transparent_texture() {
+  Texture t;
+  t.width = 2;
+  t.height = 1;
+  t.rgba8 = {255, 255, 255, 255, 255, 255, 255, 0};
+  t.sampler.mag_filter = t.sampler.min_filter = Sampler::Filter::Nearest;
+  t.sampler.wrap_s = t.sampler.wrap_t = Sampler::Wrap::Clamp;
+  return t;
+}
+
 }  // namespace pem::testing

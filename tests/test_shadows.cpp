@@ -130,13 +130,7 @@ pem::Scene ground_under_half_transparent_square(pem::AlphaMode mode) {
   s = pem::testing::finish_scene(std::move(s));
   for (size_t i = 4; i < 8; ++i) s.uv0[i] = {s.positions[i].x > 0 ? 1.0f : 0.0f, 0.0f};
   s.uv1 = s.uv0;
-  pem::Texture t;
-  t.width = 2;
-  t.height = 1;
-  t.rgba8 = {255, 255, 255, 255, 255, 255, 255, 0};
-  t.sampler.mag_filter = t.sampler.min_filter = pem::Sampler::Filter::Nearest;
-  t.sampler.wrap_s = t.sampler.wrap_t = pem::Sampler::Wrap::Clamp;
-  s.textures = {t};
+  s.textures = {pem::testing::half_transparent_texture()};
   s.materials.resize(2);
   s.materials[1].alpha_mode = mode;
   s.materials[1].base_color_texture.texture = 0;
