@@ -101,6 +101,7 @@ Expected<std::shared_ptr<const LoadedProbe>> session_probe(RenderSession& sessio
     auto loaded = std::make_shared<LoadedProbe>();
     PEM_TRY(image, load_valid_probe(path, loaded->notes));
     loaded->image = std::move(image);
+    loaded->pixel_hash = hash_probe_pixels(loaded->image);
     const size_t bytes = loaded->image.pixels.size() * sizeof(float);
     return std::pair<std::shared_ptr<const LoadedProbe>, size_t>(std::move(loaded), bytes);
   });
@@ -261,7 +262,7 @@ Expected<RenderResult> render(RenderSession& session, const RenderRequest& reque
   const GlossinessRange range = needed_glossiness(scene, inputs, shading.glossiness);
   params.pem.min_glossiness = range.min;
   params.pem.max_glossiness = range.max;
-  const std::string lighting_key = lighting_cache_key(hash_probe_pixels(probe_image), params);
+  const std::string lighting_key = lighting_cache_key(probe->pixel_hash, params);
   PEM_TRY(built, session.lighting().get(ctx, probe_image, lighting_key, params));
   clock.mark("lighting");
   if (!built->lights.note.empty()) result.notes.push_back("lights: " + built->lights.note);

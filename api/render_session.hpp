@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cache/content_hash.hpp"
 #include "cache/lru_cache.hpp"
 #include "core/expected.hpp"
 #include "frame/gbuffer_pass.hpp"
@@ -38,10 +39,12 @@ struct DeviceScene {
   GpuMesh mesh;  // empty for a scene without triangles
 };
 
-// A probe as decoded and validated, with what validation did to it.
+// A probe as decoded and validated, with what validation did to it and the hash of its
+// pixels that keys its lighting.
 struct LoadedProbe {
   Image image;
   std::vector<std::string> notes;
+  ContentHash pixel_hash;
 };
 
 struct SessionStats {

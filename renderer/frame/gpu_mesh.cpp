@@ -78,14 +78,12 @@ Expected<GpuMesh> upload_mesh(gpu::Context& ctx, const Scene& scene) {
   PEM_TRY(uv0, upload(ctx, scene.uv0, vertex));
   PEM_TRY(uv1, upload(ctx, scene.uv1.empty() ? scene.uv0 : scene.uv1, vertex));
   PEM_TRY(indices, upload(ctx, scene.indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT));
+  // A scene without materials draws with the default one.
+  const std::vector<Material> defaults(scene.materials.empty() ? 1 : 0);
   std::vector<MaterialData> materials;
-  for (const Material& m : scene.materials) {
+  for (const Material& m : scene.materials.empty() ? defaults : scene.materials) {
     materials.push_back(material_data(m));
     mesh.alpha_modes.push_back(m.alpha_mode);
-  }
-  if (materials.empty()) {
-    materials.push_back(material_data(Material{}));
-    mesh.alpha_modes.push_back(Material{}.alpha_mode);
   }
   PEM_TRY(material_buffer, upload(ctx, materials, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT));
   std::vector<glm::uvec4> table;
