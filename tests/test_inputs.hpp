@@ -29,6 +29,17 @@ inline Image smooth_probe(uint32_t width) {
   return probe;
 }
 
+// A dim sky (0.01) and a 2 x 2-texel sun of 2e4 whose first texel holds direction `sun`.
+inline Image sun_probe(uint32_t width, const Direction& sun) {
+  Image probe = Image::make(width, width / 2, 3, 0.01f);
+  const glm::dvec2 uv = direction_to_uv(glm::normalize(sun));
+  const auto x = uint32_t(uv.x * width), y = uint32_t(uv.y * (width / 2));
+  for (uint32_t dy = 0; dy < 2; ++dy)
+    for (uint32_t dx = 0; dx < 2; ++dx)
+      for (int c = 0; c < 3; ++c) probe.at(x + dx, y + dy)[c] = 2e4f;
+  return probe;
+}
+
 // An RGB image of independent uniform values in [0, max), the same for a seed.
 inline Image random_rgb(uint32_t width, uint32_t height, uint32_t seed, float max = 1.0f) {
   std::mt19937 rng(seed);

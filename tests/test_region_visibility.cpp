@@ -58,17 +58,6 @@ pem::Scene ground_under_roof() {
   return finish(s);
 }
 
-// A dim sky and a 2x2-texel sun toward `sun`.
-pem::Image sun_probe(const glm::dvec3& sun) {
-  auto probe = pem::Image::make(128, 64, 3, 0.01f);
-  const auto uv = pem::direction_to_uv(glm::normalize(sun));
-  const auto x = uint32_t(uv.x * 128), y = uint32_t(uv.y * 64);
-  for (uint32_t dy = 0; dy < 2; ++dy)
-    for (uint32_t dx = 0; dx < 2; ++dx)
-      for (int c = 0; c < 3; ++c) probe.at(x + dx, y + dy)[c] = 2e4f;
-  return probe;
-}
-
 std::vector<pem::Light> lights_of(const pem::Image& probe, uint32_t n) {
   auto set = pem::median_cut(probe, {n, pem::SplitMethod::MinVariance});
   EXPECT_TRUE(set.ok()) << set.error().message;
@@ -155,7 +144,7 @@ TEST(RegionVisibility, PlaneUnderARoofIsDarkBelowItAndLitFarOutside) {
   const pem::Scene scene = ground_under_roof();
   const auto geometry = embree(scene);
   const auto g = ground_grid(32);
-  const pem::Image probe = sun_probe({0.1, 1.0, 0.0});
+  const pem::Image probe = pem::testing::sun_probe(128, {0.1, 1.0, 0.0});
   const auto lights = lights_of(probe, 8);
   const auto vis = traced(geometry, probe, lights, g, 64);
   ASSERT_FALSE(lights.empty());
@@ -311,7 +300,7 @@ TEST_F(GpuTest, RayTracedShadingOfAnUnoccludedObjectEqualsTheShadowMapShading) {
 // traced shadow to lie where the maps put it (only pixels on its edge may differ by more
 // than a tenth of the sunlit level; the residual sky light in the shadow differs more).
 TEST_F(GpuTest, RayTracedShadingPutsTheSunsShadowWhereTheMapsDo) {
-  const auto shaded = shade_both_ways(gpu(), ground_under_roof(), sun_probe({1.2, 1.0, 0.3}),
+  const auto shaded = shade_both_ways(gpu(), ground_under_roof(), pem::testing::sun_probe(128, {1.2, 1.0, 0.3}),
                                       {{0, 6.0, 4.0}, {0, 0, 0}, {0, 1, 0}, 60}, 8);
   size_t covered = 0, differing = 0, dark = 0;
   float brightest = 0.0f;

@@ -11,6 +11,7 @@
 #include "frame/lit_shading_pass.hpp"
 #include "frame/shadow_pass.hpp"
 #include "gpu_test.hpp"
+#include "test_inputs.hpp"
 #include "lighting/probe_lighting.hpp"
 #include "probe/equirect.hpp"
 #include "test_lit_frame.hpp"
@@ -45,17 +46,6 @@ pem::Scene ground_and_sphere(bool sphere, float scale) {
   return pem::testing::finish_scene(std::move(s));
 }
 
-// A dim sky with a small bright sun toward `sun`.
-pem::Image sun_probe(const glm::dvec3& sun) {
-  auto probe = pem::Image::make(256, 128, 3, 0.01f);
-  const auto uv = pem::direction_to_uv(glm::normalize(sun));
-  const uint32_t x = uint32_t(uv.x * 256), y = uint32_t(uv.y * 128);
-  for (uint32_t dy = 0; dy < 2; ++dy)
-    for (uint32_t dx = 0; dx < 2; ++dx)
-      for (int c = 0; c < 3; ++c) probe.at(x + dx, y + dy)[c] = 2e4f;
-  return probe;
-}
-
 struct Lit {
   pem::Image frame, position;
   pem::CameraBasis basis;
@@ -70,7 +60,8 @@ Lit render_lit(pem::gpu::Context& ctx, const pem::Scene& scene, const pem::Image
 TEST_F(GpuTest, SphereShadowOnThePlaneFallsWhereTheGeometrySays) {
   // Low enough that the shadow reaches past the sphere's own outline seen from above.
   const glm::dvec3 sun = glm::normalize(glm::dvec3(1, 0.6, 0.3));
-  const auto lit = render_lit(gpu(), ground_and_sphere(true, 1.0f), sun_probe(sun), {{0, 9, 0.01}, {0, 0, 0}, {0, 1, 0}, 60}, 16);
+  const auto lit = render_lit(gpu(), ground_and_sphere(true, 1.0f), pem::testing::sun_probe(256, sun),
+                              {{0, 9, 0.01}, {0, 0, 0}, {0, 1, 0}, 60}, 16);
   // Where the ray from the sphere's centre away from the sun meets the ground.
   const glm::dvec3 centre(0, 1, 0);
   const glm::dvec3 shadow = centre - sun * (centre.y / sun.y);
@@ -99,7 +90,7 @@ TEST_F(GpuTest, SphereShadowOnThePlaneFallsWhereTheGeometrySays) {
 TEST_F(GpuTest, UnoccludedGroundIsFullyLitWithoutAcneAtEveryScale) {
   const glm::dvec3 sun = glm::normalize(glm::dvec3(0.3, 1, 0.2));
   for (float scale : {1e-3f, 1.0f, 1e3f}) {
-    const auto lit = render_lit(gpu(), ground_and_sphere(false, scale), sun_probe(sun),
+    const auto lit = render_lit(gpu(), ground_and_sphere(false, scale), pem::testing::sun_probe(256, sun),
                                 {{0, 6.0 * scale, 1e-2 * scale}, {0, 0, 0}, {0, 1, 0}, 50}, 8);
     double lo = 1e30, hi = 0;
     for (uint32_t y = 0; y < 64; ++y)
