@@ -424,7 +424,7 @@ std::pair<double, size_t> geomean_speedup(const std::vector<CaseSummary>& summar
 // (the worst case's error against the summed warm time), not on any one case's.
 struct Configuration {
   std::string label, preset;
-  double worst = 0, log_sum = 0, warm_s = 0, cold_s = 0;
+  double worst = 0, log_sum = 0, geomean = 0, warm_s = 0, cold_s = 0;  // of the errors: worst, Σ log, geometric mean
   size_t cases = 0;
   bool on_front = false;
 };
@@ -450,6 +450,7 @@ std::vector<Configuration> across_lambert_cases(const Results& r) {
     }
   }
   std::erase_if(rows, [&](const Configuration& c) { return c.cases != lambert_cases || lambert_cases == 0; });
+  for (auto& c : rows) c.geomean = std::exp(c.log_sum / double(c.cases));
   std::sort(rows.begin(), rows.end(), [](const Configuration& a, const Configuration& b) { return a.warm_s < b.warm_s; });
   std::vector<TimeError> front_points;
   for (const auto& c : rows) front_points.push_back({c.warm_s, c.worst});
@@ -488,7 +489,7 @@ json results_json(const Results& r) {
   for (const auto& c : across_lambert_cases(r)) {
     json row = {{"configuration", c.label},
                 {"worst_rel_rmse", c.worst},
-                {"geomean_rel_rmse", std::exp(c.log_sum / double(c.cases))},
+                {"geomean_rel_rmse", c.geomean},
                 {"warm_s_sum", c.warm_s},
                 {"cold_s_sum", c.cold_s},
                 {"on_front", c.on_front}};
@@ -580,7 +581,7 @@ std::string results_markdown(const Results& r) {
        << "|---|---|---|---|---|---|\n";
     for (const auto& c : across)
       md << "| " << (c.preset.empty() ? c.label : "**" + c.label + "**") << " | " << fmt("%.2f %%", 100 * c.worst)
-         << " | " << fmt("%.2f %%", 100 * std::exp(c.log_sum / double(c.cases))) << " | " << fmt("%.3f", c.warm_s)
+         << " | " << fmt("%.2f %%", 100 * c.geomean) << " | " << fmt("%.3f", c.warm_s)
          << " | " << fmt("%.2f", c.cold_s) << " | " << (c.on_front ? "●" : "") << " |\n";
   }
   return md.str();
