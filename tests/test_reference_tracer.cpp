@@ -408,10 +408,7 @@ bool seam_between(const pem::Scene& scene, uint32_t a, uint32_t b) {
 bool footprint_crosses_discontinuity(const pem::reference::EmbreeScene& rt, const pem::Scene& scene,
                                      const pem::CameraBasis& c, uint32_t x, uint32_t y) {
   constexpr double kRadius = 0.01;  // pixels
-  const auto ray = [&](double dx, double dy) {
-    const double nx = 2.0 * (x + 0.5 + dx) / c.width - 1.0, ny = 1.0 - 2.0 * (y + 0.5 + dy) / c.height;
-    return pem::Direction(glm::normalize(c.forward + nx * c.tan_half_x * c.right + ny * c.tan_half_y * c.up));
-  };
+  const auto ray = [&](double dx, double dy) { return pem::camera_ray_at(c, x + 0.5 + dx, y + 0.5 + dy); };
   const auto point = [&](const pem::reference::RayHit& h) {
     glm::dvec3 p(0.0);
     const double w[3] = {1.0 - h.u - h.v, h.u, h.v};

@@ -47,8 +47,12 @@ Expected<CameraBasis> make_camera_basis(const Camera& camera, uint32_t width, ui
 }
 
 Direction camera_ray(const CameraBasis& basis, uint32_t x, uint32_t y) {
-  const double nx = 2.0 * (x + 0.5) / basis.width - 1.0;
-  const double ny = 1.0 - 2.0 * (y + 0.5) / basis.height;
+  return camera_ray_at(basis, x + 0.5, y + 0.5);
+}
+
+Direction camera_ray_at(const CameraBasis& basis, double px, double py) {
+  const double nx = 2.0 * px / basis.width - 1.0;
+  const double ny = 1.0 - 2.0 * py / basis.height;
   return glm::normalize(basis.forward + nx * basis.tan_half_x * basis.right + ny * basis.tan_half_y * basis.up);
 }
 

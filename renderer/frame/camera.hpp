@@ -35,5 +35,7 @@ Expected<CameraBasis> make_camera_basis(const Camera& camera, uint32_t width, ui
 
 // The unit world-space direction of the ray through the centre of pixel (x, y).
 Direction camera_ray(const CameraBasis& basis, uint32_t x, uint32_t y);
+// ... through the image point (px, py) in pixels: (x + 0.5, y + 0.5) is the centre of (x, y).
+Direction camera_ray_at(const CameraBasis& basis, double px, double py);
 
 }  // namespace pem
