@@ -15,10 +15,10 @@ build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
 run: build
-	@mkdir -p out
-	$(BUILD_DIR)/cli/pemrender render -o out/default.png -o out/default.exr
+	$(BUILD_DIR)/cli/pemrender serve
 
 test: build
+	@scripts/install-test-tools.sh
 	PEM_VALIDATION=1 ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
 
 sanitize:

@@ -24,6 +24,7 @@
 #include "image/image_io.hpp"
 #include "probe/default_sky.hpp"
 #include "embree_scene.hpp"
+#include "presets.hpp"
 #include "reference_inputs.hpp"
 #include "reference_job.hpp"
 #include "region_visibility.hpp"
@@ -40,10 +41,6 @@ void apply_override(Scene& scene, MaterialOverride override) {
   for (Material& m : scene.materials) m.base_color_factor = glm::vec4(1.0f);
   std::fill(scene.colors.begin(), scene.colors.end(), glm::vec4(1.0f));
 }
-
-// Presets: lights and shadow-map size per quality, points of the measured front (docs/quality.md).
-uint32_t preset_lights(Quality q) { return q == Quality::Draft ? 8 : q == Quality::High ? 128 : 32; }
-uint32_t preset_shadow_map_size(Quality q) { return q == Quality::High ? 1024 : 512; }
 
 Direction world_direction(const Direction& probe_direction, Degrees rotation) {
   return world_to_probe(probe_direction, Degrees{-rotation.value});
@@ -255,7 +252,7 @@ Expected<RenderResult> render(RenderSession& session, const RenderRequest& reque
   }
 
   ProbeLightingParams params;
-  params.lights = request.lights.value_or(preset_lights(request.quality));
+  params.lights = request_lights(request);
   params.split = request.light_split;
   params.pem.base_width = request.pem_width.value_or(256);
   params.pem.filter = request.pem_filter.value_or(PemFilter::Fast);
@@ -263,7 +260,9 @@ Expected<RenderResult> render(RenderSession& session, const RenderRequest& reque
   params.pem.min_glossiness = range.min;
   params.pem.max_glossiness = range.max;
   const std::string lighting_key = lighting_cache_key(probe->pixel_hash, params);
-  PEM_TRY(built, session.lighting().get(ctx, probe_image, lighting_key, params));
+  bool stacks_built = false;
+  PEM_TRY(built, session.lighting().get(ctx, probe_image, lighting_key, params, &stacks_built));
+  result.pem_cache_hit = !stacks_built;
   clock.mark("lighting");
   if (!built->lights.note.empty()) result.notes.push_back("lights: " + built->lights.note);
   const size_t produced = built->lights.lights.size();
@@ -288,7 +287,7 @@ Expected<RenderResult> render(RenderSession& session, const RenderRequest& reque
     return result;
   }
 
-  const uint32_t map_size = request.shadow_map_size.value_or(preset_shadow_map_size(request.quality));
+  const uint32_t map_size = request_shadow_map_size(request);
   std::string shadow_key = lighting_key + "/rotation=" + std::to_string(request.probe_rotation_deg) + "/" +
                            scene_id + "/size=" +
                            std::to_string(map_size) + "/inputs=" + std::to_string(int(inputs)) + "/kept=";

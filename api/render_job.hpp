@@ -24,6 +24,9 @@ struct RenderResult {
   std::vector<std::string> notes;  // what was done to the inputs, for the log
   std::vector<StageTime> stages;   // where the time went
   std::optional<double> noise_rel_rms;  // quality "reference": the frame's estimated relative RMS noise
+  // Whether the PEM stacks came from the lighting cache (memory or disk) rather than being
+  // built for this frame; absent when the frame needed none.
+  std::optional<bool> pem_cache_hit;
 };
 
 class RenderSession;

@@ -14,6 +14,8 @@ int render_command(const Args& args);
 int devices_command(const Args& args);
 int probe_command(const Args& args);
 int diff_command(const Args& args);
+// The HTTP service: serve_command.cpp over server/.
+int serve_command(const Args& args);
 // `bench quality`: bench_quality_command.cpp.
 int bench_command(const Args& args);
 

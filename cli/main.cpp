@@ -10,6 +10,7 @@ void usage(std::FILE* out) {
       "usage: pemrender <command> [options]\n"
       "\n"
       "commands:\n"
+      "  serve     the HTTP rendering service (pemrender serve --help)\n"
       "  render    render a request to PNG and/or EXR (pemrender render --help)\n"
       "  probe     inspect a probe: statistics and median-cut lights (pemrender probe --help)\n"
       "  diff      relative RMSE and mean FLIP of a render against a reference image, over\n"
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
   if (command == "devices") return pem::cli::devices_command(args);
   if (command == "probe") return pem::cli::probe_command(args);
   if (command == "diff") return pem::cli::diff_command(args);
+  if (command == "serve") return pem::cli::serve_command(args);
   if (command == "bench") return pem::cli::bench_command(args);
   if (command == "--help" || command == "-h" || command == "help") {
     usage(stdout);

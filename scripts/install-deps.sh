@@ -8,8 +8,14 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers
   glslang-tools glslang-dev spirv-tools
   libglm-dev libtinygltf-dev libopenimageio-dev
-  libcpp-httplib-dev nlohmann-json3-dev libgtest-dev libembree-dev
+  libcpp-httplib-dev nlohmann-json3-dev libgtest-dev libembree-dev libcli11-dev
+  prometheus
 )
+# The tests' npm tools (scripts/install-test-tools.sh) need npm; a Node.js installed
+# otherwise (with its own npm) is kept.
+if ! command -v npm >/dev/null; then
+  packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

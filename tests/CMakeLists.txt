@@ -3,7 +3,10 @@ file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
 add_executable(pem_tests ${test_sources})
 # Files in subfolders (extremes/) include the shared test headers.
 target_include_directories(pem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pem_tests PRIVATE pem_renderer pem_api pem_cli pem_warnings GTest::gtest pem_oiio)
+target_link_libraries(pem_tests PRIVATE pem_renderer pem_api pem_cli pem_server pem_warnings GTest::gtest pem_oiio)
+# The service tests run `pemrender serve` as a process too.
+add_dependencies(pem_tests pemrender)
+target_compile_definitions(pem_tests PRIVATE PEMRENDER_BINARY="$<TARGET_FILE:pemrender>")
 # Tests that read ../shared find it relative to the source tree.
 target_compile_definitions(pem_tests PRIVATE PEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(pem_tests PRIVATE ${CMAKE_DL_LIBS})

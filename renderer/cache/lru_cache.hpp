@@ -64,6 +64,9 @@ class LruCache {
 
   // Whether the key is held in memory; touches neither recency nor counters.
   bool contains(const std::string& key) const;
+  // The keys held in memory, most recently used first.
+  std::vector<std::string> keys() const;
+  size_t budget() const { return budget_; }
   CacheStats stats() const;
   // The message of the latest failed disk read or write, empty if none.
   std::string last_disk_error() const;
@@ -189,6 +192,15 @@ template <class V>
 bool LruCache<V>::contains(const std::string& key) const {
   std::lock_guard lock(mutex_);
   return index_.contains(key);
+}
+
+template <class V>
+std::vector<std::string> LruCache<V>::keys() const {
+  std::lock_guard lock(mutex_);
+  std::vector<std::string> out;
+  out.reserve(order_.size());
+  for (const Entry& e : order_) out.push_back(e.key);
+  return out;
 }
 
 template <class V>

@@ -163,10 +163,12 @@ Expected<std::shared_ptr<const ProbeLighting>> LightingCache::get(gpu::Context& 
 
 Expected<std::shared_ptr<const ProbeLighting>> LightingCache::get(gpu::Context& ctx, const Image& probe,
                                                                   const std::string& key,
-                                                                  const ProbeLightingParams& params) {
+                                                                  const ProbeLightingParams& params, bool* built) {
+  if (built) *built = false;
   return cache_.get_or_build(key, [&]() -> Expected<std::pair<std::shared_ptr<const ProbeLighting>, size_t>> {
-    PEM_TRY(built, build_probe_lighting(ctx, probe, params));
-    auto value = std::make_shared<const ProbeLighting>(std::move(built));
+    if (built) *built = true;
+    PEM_TRY(lighting, build_probe_lighting(ctx, probe, params));
+    auto value = std::make_shared<const ProbeLighting>(std::move(lighting));
     return std::pair{std::shared_ptr<const ProbeLighting>(value), value->bytes()};
   });
 }

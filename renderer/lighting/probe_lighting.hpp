@@ -54,9 +54,12 @@ class LightingCache {
   Expected<std::shared_ptr<const ProbeLighting>> get(gpu::Context& ctx, const Image& probe,
                                                      const ProbeLightingParams& params);
   // The same with the key already made (lighting_cache_key), for callers that key more on it.
+  // `built`, when given, says whether this call built the stacks (false: memory or disk).
   Expected<std::shared_ptr<const ProbeLighting>> get(gpu::Context& ctx, const Image& probe, const std::string& key,
-                                                     const ProbeLightingParams& params);
+                                                     const ProbeLightingParams& params, bool* built = nullptr);
   CacheStats stats() const { return cache_.stats(); }
+  std::vector<std::string> keys() const { return cache_.keys(); }
+  size_t budget() const { return cache_.budget(); }
 
  private:
   LightingCache(size_t byte_budget, std::optional<DiskTier<ProbeLighting>> disk)

@@ -1,0 +1,472 @@
+openapi: 3.1.0
+info:
+  title: pemrender
+  version: 0.1.0
+  summary: Headless rendering of glTF 2.0 scenes lit by HDR probes through partial environment maps.
+  description: |
+    Upload a probe (.hdr or .exr) and a scene (.glb, .gltf, or a .gltf with its files), then
+    ask for renders by id. Ids are content hashes: the same bytes always get the same id.
+    The built-in procedural sky and default scene have the id `default`.
+    Every error is an RFC 9457 problem (`application/problem+json`). When the service runs
+    with `--token-file`, every `/v1` route needs `Authorization: Bearer <token>`.
+  license:
+    name: MIT
+    identifier: MIT
+servers:
+  - url: http://127.0.0.1:8080
+security:
+  - {}
+  - bearer: []
+tags:
+  - name: probes
+    description: HDR environment probes and the lights the median cut makes of them.
+  - name: scenes
+    description: glTF 2.0 scenes.
+  - name: renders
+    description: Images of a scene under a probe.
+  - name: operations
+    description: Health, readiness and metrics.
+paths:
+  /healthz:
+    get:
+      tags: [operations]
+      operationId: getHealth
+      summary: The process is alive.
+      security: [{}]
+      responses:
+        '200':
+          description: Alive.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [status]
+                properties:
+                  status: {type: string, const: alive}
+  /readyz:
+    get:
+      tags: [operations]
+      operationId: getReadiness
+      summary: The device is up and a render would be queued.
+      security: [{}]
+      responses:
+        '200':
+          description: Ready.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [status, device, queue_depth, queue_capacity]
+                properties:
+                  status: {type: string, const: ready}
+                  device: {type: string}
+                  queue_depth: {type: integer, minimum: 0}
+                  queue_capacity: {type: integer, minimum: 1}
+        '503': {$ref: '#/components/responses/Unavailable'}
+  /metrics:
+    get:
+      tags: [operations]
+      operationId: getMetrics
+      summary: Prometheus text exposition of requests, stage latencies, caches and the queue.
+      security: [{}]
+      responses:
+        '200':
+          description: The metrics.
+          content:
+            text/plain:
+              schema: {type: string}
+  /v1/probes:
+    post:
+      tags: [probes]
+      operationId: uploadProbe
+      summary: Upload a probe.
+      requestBody:
+        required: true
+        content:
+          image/vnd.radiance:
+            schema: {type: string, contentMediaType: image/vnd.radiance}
+          image/x-exr:
+            schema: {type: string, contentMediaType: image/x-exr}
+          application/octet-stream:
+            schema: {type: string, contentMediaType: application/octet-stream}
+      responses:
+        '200':
+          description: These bytes were uploaded before; the same id.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Probe'}
+        '201':
+          description: Stored.
+          headers:
+            Location: {$ref: '#/components/headers/Location'}
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Probe'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '415': {$ref: '#/components/responses/UnsupportedMediaType'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+  /v1/probes/{id}:
+    parameters:
+      - $ref: '#/components/parameters/Id'
+    get:
+      tags: [probes]
+      operationId: getProbe
+      summary: A probe's figures and the light counts whose PEM stacks are cached.
+      responses:
+        '200':
+          description: The probe.
+          content:
+            application/json:
+              schema:
+                allOf:
+                  - $ref: '#/components/schemas/Probe'
+                  - type: object
+                    required: [cached_light_counts]
+                    properties:
+                      cached_light_counts:
+                        type: array
+                        items: {type: integer, minimum: 1}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+    delete:
+      tags: [probes]
+      operationId: deleteProbe
+      summary: Forget a probe.
+      responses:
+        '204': {description: Deleted.}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '405': {$ref: '#/components/responses/MethodNotAllowed'}
+  /v1/scenes:
+    post:
+      tags: [scenes]
+      operationId: uploadScene
+      summary: Upload a scene.
+      description: |
+        A .glb, a self-contained .gltf, or multipart/form-data holding a .gltf and the files
+        it names, each part named by the URI the glTF uses. URIs resolve only to the parts
+        uploaded with it; `..`, absolute paths and URL schemes are refused.
+      requestBody:
+        required: true
+        content:
+          model/gltf-binary:
+            schema: {type: string, contentMediaType: model/gltf-binary}
+          model/gltf+json:
+            schema: {type: string, contentMediaType: model/gltf+json}
+          multipart/form-data:
+            schema:
+              type: object
+              additionalProperties:
+                type: string
+                contentMediaType: application/octet-stream
+      responses:
+        '200':
+          description: These parts were uploaded before; the same id.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Scene'}
+        '201':
+          description: Stored.
+          headers:
+            Location: {$ref: '#/components/headers/Location'}
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Scene'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '415': {$ref: '#/components/responses/UnsupportedMediaType'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+  /v1/scenes/{id}:
+    parameters:
+      - $ref: '#/components/parameters/Id'
+    get:
+      tags: [scenes]
+      operationId: getScene
+      summary: A scene's figures.
+      responses:
+        '200':
+          description: The scene.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Scene'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+    delete:
+      tags: [scenes]
+      operationId: deleteScene
+      summary: Forget a scene.
+      responses:
+        '204': {description: Deleted.}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '405': {$ref: '#/components/responses/MethodNotAllowed'}
+  /v1/renders:
+    post:
+      tags: [renders]
+      operationId: render
+      summary: Render a request whose scene and probe are ids.
+      parameters:
+        - $ref: '#/components/parameters/Accept'
+        - $ref: '#/components/parameters/IfNoneMatch'
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/RenderRequest'}
+      responses:
+        '200': {$ref: '#/components/responses/Image'}
+        '304':
+          description: The image named by If-None-Match is still the answer.
+          headers:
+            ETag: {$ref: '#/components/headers/ETag'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '406': {$ref: '#/components/responses/NotAcceptable'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '415': {$ref: '#/components/responses/UnsupportedMediaType'}
+        '429': {$ref: '#/components/responses/TooManyRequests'}
+        '503': {$ref: '#/components/responses/Unavailable'}
+  /v1/render:
+    post:
+      tags: [renders]
+      operationId: renderOneShot
+      summary: Upload a scene and a probe and render them in one call.
+      description: |
+        Parts `scene` (.glb or .gltf), `probe` (.hdr or .exr) and `request` (the render
+        request JSON, whose scene and probe fields the uploads replace); any other part is a
+        file the scene's glTF names, named by its URI. A part left out keeps the request's id
+        (or `default`).
+      parameters:
+        - $ref: '#/components/parameters/Accept'
+        - $ref: '#/components/parameters/IfNoneMatch'
+      requestBody:
+        required: true
+        content:
+          multipart/form-data:
+            schema:
+              type: object
+              properties:
+                scene: {type: string, contentMediaType: application/octet-stream}
+                probe: {type: string, contentMediaType: application/octet-stream}
+                request: {$ref: '#/components/schemas/RenderRequest'}
+              additionalProperties:
+                type: string
+                contentMediaType: application/octet-stream
+      responses:
+        '200': {$ref: '#/components/responses/Image'}
+        '304':
+          description: The image named by If-None-Match is still the answer.
+          headers:
+            ETag: {$ref: '#/components/headers/ETag'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '406': {$ref: '#/components/responses/NotAcceptable'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '415': {$ref: '#/components/responses/UnsupportedMediaType'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '429': {$ref: '#/components/responses/TooManyRequests'}
+        '503': {$ref: '#/components/responses/Unavailable'}
+components:
+  securitySchemes:
+    bearer:
+      type: http
+      scheme: bearer
+  parameters:
+    Id:
+      name: id
+      in: path
+      required: true
+      description: A content id (32 hex digits) or `default`.
+      schema: {type: string, pattern: '^([0-9a-f]{32}|default)$'}
+    Accept:
+      name: Accept
+      in: header
+      required: false
+      description: image/png or image/x-exr; used when the request names no output.format.
+      schema: {type: string}
+    IfNoneMatch:
+      name: If-None-Match
+      in: header
+      required: false
+      schema: {type: string}
+  headers:
+    Location:
+      description: The new resource.
+      schema: {type: string}
+    ETag:
+      description: Hash of the request, its input ids and the renderer version.
+      schema: {type: string}
+  schemas:
+    Problem:
+      type: object
+      description: RFC 9457 problem details.
+      required: [type, title, status, detail]
+      properties:
+        type: {type: string}
+        title: {type: string}
+        status: {type: integer, minimum: 400, maximum: 599}
+        detail: {type: string}
+        field: {type: string, description: The JSON path of the request field at fault.}
+    Probe:
+      type: object
+      required: [id, width, height, peak, mean, energy, notes]
+      properties:
+        id: {type: string}
+        width: {type: integer, minimum: 1}
+        height: {type: integer, minimum: 1}
+        peak: {type: number, description: Largest texel luminance (Rec. 709 Y).}
+        mean: {type: number, description: Solid-angle-weighted mean luminance.}
+        energy:
+          type: array
+          description: RGB radiant energy over the sphere.
+          items: {type: number}
+          minItems: 3
+          maxItems: 3
+        notes:
+          type: array
+          items: {type: string}
+    Scene:
+      type: object
+      required: [id, triangles, materials, bounds, extensions_used, warnings]
+      properties:
+        id: {type: string}
+        triangles: {type: integer, minimum: 0}
+        materials: {type: integer, minimum: 0}
+        bounds:
+          type: object
+          required: [min, max]
+          properties:
+            min: {$ref: '#/components/schemas/Vec3'}
+            max: {$ref: '#/components/schemas/Vec3'}
+        extensions_used:
+          type: array
+          items: {type: string}
+        warnings:
+          type: array
+          items: {type: string}
+    Vec3:
+      type: array
+      items: {type: number}
+      minItems: 3
+      maxItems: 3
+    RenderRequest:
+      type: object
+      description: |
+        The render request the command line also reads (api/render_request.hpp); unknown
+        fields are refused naming them, except `name`, `reference`, `pose` and `x-...`.
+      properties:
+        scene: {type: string, description: A scene id or `default`.}
+        probe: {type: string, description: A probe id or `default`.}
+        probe_rotation_deg: {type: number}
+        camera:
+          type: object
+          properties:
+            position: {$ref: '#/components/schemas/Vec3'}
+            target: {$ref: '#/components/schemas/Vec3'}
+            up: {$ref: '#/components/schemas/Vec3'}
+            yfov_deg: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 180}
+        width: {type: integer, minimum: 1}
+        height: {type: integer, minimum: 1}
+        quality: {type: string, enum: [draft, balanced, high, reference]}
+        lights: {type: integer, minimum: 1}
+        light_split: {type: string}
+        shadow_map_size: {type: integer, minimum: 1}
+        pem_width: {type: integer, minimum: 1}
+        pem_filter: {type: string, enum: [fast, exact]}
+        samples: {type: integer, minimum: 1}
+        visibility: {type: string, enum: [shadow_maps, ray_traced]}
+        visibility_samples: {type: integer, minimum: 1, maximum: 4096}
+        material_override: {type: string, enum: [none, lambert, mirror]}
+        glossiness: {type: number, minimum: 0, maximum: 1}
+        background: {}
+        output:
+          type: object
+          properties:
+            format: {type: string, enum: [png, exr]}
+            exposure: {type: number}
+            tonemap: {type: string, enum: [linear, aces, neutral]}
+            bit_depth: {type: integer, enum: [8, 16]}
+            half: {type: boolean}
+  responses:
+    Image:
+      description: The rendered image.
+      headers:
+        ETag: {$ref: '#/components/headers/ETag'}
+        X-Render-Ms:
+          description: Milliseconds the render and its encoding took.
+          schema: {type: integer}
+        X-PEM-Cache:
+          description: Whether the PEM stacks came from the cache (absent when the frame needed none).
+          schema: {type: string, enum: [hit, miss]}
+        X-Result-Cache:
+          description: Whether the image came from the cache of recent results.
+          schema: {type: string, enum: [hit, miss]}
+        Server-Timing:
+          description: Milliseconds per stage (queue, probe, scene, gbuffer, lighting, shadow-maps, shading, encode).
+          schema: {type: string}
+      content:
+        image/png:
+          schema: {type: string, contentMediaType: image/png}
+        image/x-exr:
+          schema: {type: string, contentMediaType: image/x-exr}
+    BadRequest:
+      description: Malformed JSON, a bad field (named in `field`) or a malformed body.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    Unauthorized:
+      description: A bearer token is needed.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    NotFound:
+      description: No such id.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    MethodNotAllowed:
+      description: The method is not allowed on this path (the built-in inputs cannot be deleted).
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    NotAcceptable:
+      description: Accept allows neither image/png nor image/x-exr.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    TooLarge:
+      description: The body, the input or the predicted work is over a limit.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    UnsupportedMediaType:
+      description: The body's Content-Type is not one this route takes.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    Unprocessable:
+      description: The probe or scene cannot be read or is invalid; the parser's reason.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    TooManyRequests:
+      description: The render queue is full.
+      headers:
+        Retry-After:
+          schema: {type: integer}
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    Unavailable:
+      description: Draining, the queue full, the deadline passed before the render could start, or the device failed.
+      headers:
+        Retry-After:
+          schema: {type: integer}
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}

@@ -1,0 +1,124 @@
+#include "probe_store.hpp"
+
+#include <algorithm>
+
+#include <nlohmann/json.hpp>
+
+#include "cache/content_hash.hpp"
+#include "image/image_io.hpp"
+#include "probe/probe_validation.hpp"
+#include "probe_figures.hpp"
+#include "upload_folder.hpp"
+
+namespace pem::server {
+namespace {
+
+// The container by its magic bytes: Radiance files start "#?", OpenEXR 0x76 0x2f 0x31 0x01.
+Expected<std::string> probe_extension(std::span<const uint8_t> bytes) {
+  if (bytes.size() >= 2 && bytes[0] == '#' && bytes[1] == '?') return std::string(".hdr");
+  if (bytes.size() >= 4 && bytes[0] == 0x76 && bytes[1] == 0x2f && bytes[2] == 0x31 && bytes[3] == 0x01)
+    return std::string(".exr");
+  return make_error(ErrorCode::Unsupported, "not a Radiance .hdr (\"#?\") or OpenEXR file (magic 76 2f 31 01)");
+}
+
+nlohmann::json to_json(const ProbeRecord& r) {
+  return {{"id", r.id}, {"width", r.width}, {"height", r.height}, {"peak", r.peak}, {"mean", r.mean},
+          {"energy", r.energy}, {"notes", r.notes}, {"pixel_hash", r.pixel_hash}, {"file", r.file.filename().string()}};
+}
+
+std::shared_ptr<const ProbeRecord> from_json(const nlohmann::json& j, const std::filesystem::path& folder) {
+  auto r = std::make_shared<ProbeRecord>();
+  r->id = j.at("id").get<std::string>();
+  r->width = j.at("width").get<uint32_t>();
+  r->height = j.at("height").get<uint32_t>();
+  r->peak = j.at("peak").get<double>();
+  r->mean = j.at("mean").get<double>();
+  r->energy = j.at("energy").get<std::array<double, 3>>();
+  r->notes = j.at("notes").get<std::vector<std::string>>();
+  r->pixel_hash = j.at("pixel_hash").get<std::string>();
+  r->file = folder / j.at("file").get<std::string>();
+  return r;
+}
+
+}  // namespace
+
+Expected<std::unique_ptr<ProbeStore>> ProbeStore::open(const std::filesystem::path& folder) {
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec) return make_error(ErrorCode::Io, "cannot create " + folder.string() + ": " + ec.message());
+  std::unique_ptr<ProbeStore> store(new ProbeStore(folder));
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    const auto& path = entry.path();
+    if (path.extension() != ".json" || !is_content_id(path.stem().string())) continue;
+    auto text = read_text_file(path);
+    if (!text.ok()) continue;
+    try {
+      auto record = from_json(nlohmann::json::parse(*text), folder);
+      if (record->id == path.stem().string() && std::filesystem::is_regular_file(record->file))
+        store->records_[record->id] = std::move(record);
+    } catch (const std::exception&) {
+      // A record that does not parse is skipped: its probe is uploaded again when needed.
+    }
+  }
+  return store;
+}
+
+Expected<StoredProbe> ProbeStore::put(std::span<const uint8_t> bytes, const ServiceLimits& limits) {
+  const std::string id = content_hash(std::as_bytes(bytes)).hex();
+  if (auto known = find(id)) return StoredProbe{known, false};
+  PEM_TRY(extension, probe_extension(bytes));
+  PEM_TRY(decoded, read_probe_memory(bytes, extension));
+  if (uint64_t(decoded.image.width) * decoded.image.height > limits.probe_pixels)
+    return make_error(ErrorCode::LimitExceeded, std::to_string(decoded.image.width) + "x" +
+                                                    std::to_string(decoded.image.height) + " texels exceed the limit of " +
+                                                    std::to_string(limits.probe_pixels));
+  ProbeValidationOptions validation;
+  validation.limits.max_width = uint32_t(std::min<uint64_t>(limits.probe_pixels, UINT32_MAX));
+  validation.limits.max_height = validation.limits.max_width;
+  PEM_TRY(valid, validate_probe(std::move(decoded.image), validation));
+
+  auto record = std::make_shared<ProbeRecord>();
+  record->id = id;
+  record->width = valid.image.width;
+  record->height = valid.image.height;
+  const ProbeFigures figures = probe_figures(valid.image);
+  record->peak = figures.peak;
+  record->mean = figures.mean;
+  record->energy = figures.energy;
+  record->pixel_hash = figures.pixel_hash;
+  record->notes = decoded.info.notes;
+  if (valid.report.negative_clamped > 0)
+    record->notes.push_back(std::to_string(valid.report.negative_clamped) + " negative probe values clamped to 0");
+  record->file = folder_ / (id + extension);
+
+  PEM_CHECK(write_file_atomically(record->file, bytes));
+  const std::string meta = to_json(*record).dump();
+  PEM_CHECK(write_file_atomically(folder_ / (id + ".json"),
+                                  std::span(reinterpret_cast<const uint8_t*>(meta.data()), meta.size())));
+  std::lock_guard lock(mutex_);
+  const auto [it, inserted] = records_.emplace(id, std::move(record));
+  return StoredProbe{it->second, inserted};
+}
+
+std::shared_ptr<const ProbeRecord> ProbeStore::find(const std::string& id) const {
+  std::lock_guard lock(mutex_);
+  const auto it = records_.find(id);
+  return it == records_.end() ? nullptr : it->second;
+}
+
+bool ProbeStore::remove(const std::string& id) {
+  std::shared_ptr<const ProbeRecord> record;
+  {
+    std::lock_guard lock(mutex_);
+    const auto it = records_.find(id);
+    if (it == records_.end()) return false;
+    record = it->second;
+    records_.erase(it);
+  }
+  std::error_code ec;
+  std::filesystem::remove(folder_ / (id + ".json"), ec);
+  std::filesystem::remove(record->file, ec);
+  return true;
+}
+
+}  // namespace pem::server

@@ -1,0 +1,19 @@
+#pragma once
+// The service's routes, one file per resource (api/openapi.yaml documents each).
+#include <vector>
+
+#include "route_support.hpp"
+
+namespace pem::server {
+
+std::vector<Route> health_routes(ServiceState& state);  // /healthz, /readyz, /metrics
+std::vector<Route> probe_routes(ServiceState& state);   // /v1/probes...
+std::vector<Route> scene_routes(ServiceState& state);   // /v1/scenes...
+std::vector<Route> render_routes(ServiceState& state);  // /v1/renders, /v1/render
+
+// The scene files of a multipart body, each named by the URI the glTF uses (the part's
+// field name, else its file name); fields in `skip` are not scene files.
+Expected<std::vector<ScenePart>> multipart_scene_parts(const httplib::Request& req,
+                                                       const std::vector<std::string>& skip);
+
+}  // namespace pem::server

@@ -1,0 +1,158 @@
+#include "service.hpp"
+
+#include <cstdlib>
+
+#include <httplib.h>
+
+#include "probe/default_sky.hpp"
+#include "probe_figures.hpp"
+#include "problem.hpp"
+#include "routes.hpp"
+#include "scene/default_scene.hpp"
+#include "service_state.hpp"
+
+namespace pem::server {
+namespace {
+
+std::shared_ptr<const ProbeRecord> default_probe_record() {
+  const Image sky = make_default_sky();
+  auto r = std::make_shared<ProbeRecord>();
+  r->id = "default";
+  r->width = sky.width;
+  r->height = sky.height;
+  const ProbeFigures figures = probe_figures(sky);
+  r->peak = figures.peak;
+  r->mean = figures.mean;
+  r->energy = figures.energy;
+  r->pixel_hash = figures.pixel_hash;
+  r->notes = {"probe: built-in procedural sky with a sun"};
+  r->file = "default";
+  return r;
+}
+
+std::shared_ptr<const SceneRecord> default_scene_record() {
+  const Scene scene = make_default_scene();
+  auto r = std::make_shared<SceneRecord>();
+  r->id = "default";
+  r->triangles = scene.triangle_count();
+  r->materials = scene.materials.size();
+  for (int i = 0; i < 3; ++i) {
+    r->bounds_min[size_t(i)] = scene.bounds.min[i];
+    r->bounds_max[size_t(i)] = scene.bounds.max[i];
+  }
+  r->warnings = scene.warnings;
+  r->file = "default";
+  return r;
+}
+
+Expected<std::filesystem::path> make_temporary_folder() {
+  std::string pattern = (std::filesystem::temp_directory_path() / "pemrender-uploads-XXXXXX").string();
+  if (!::mkdtemp(pattern.data())) return make_error(ErrorCode::Io, "cannot create a temporary folder for uploads");
+  return std::filesystem::path(pattern);
+}
+
+void configure_http(httplib::Server& http, ServiceState& state) {
+  const ServiceOptions& o = state.options;
+  http.new_task_queue = [threads = o.http_threads] { return new httplib::ThreadPool(threads); };
+  http.set_payload_max_length(o.limits.body_bytes);
+  http.set_read_timeout(std::chrono::seconds(30));
+  http.set_write_timeout(std::chrono::seconds(30));
+  http.set_keep_alive_max_count(100);
+  http.set_keep_alive_timeout(5);
+  // Statuses httplib answers itself (no route, body over the limit, unparsable request)
+  // get a problem body too.
+  http.set_error_handler(httplib::Server::HandlerWithResponse([&state](const httplib::Request& req,
+                                                                     httplib::Response& res) {
+    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    const std::string detail = res.status == 404   ? "no route " + req.method + " " + req.path
+                               : res.status == 413 ? "the body is larger than the limit of " +
+                                                         std::to_string(state.options.limits.body_bytes) + " bytes"
+                                                   : "the request could not be read";
+    send_problem(res, problem(res.status, detail));
+    state.metrics.count_request("unrouted", res.status, 0.0);
+    return httplib::Server::HandlerResponse::Handled;
+  }));
+}
+
+}  // namespace
+
+Expected<std::unique_ptr<Service>> Service::create(gpu::Context& gpu, const ServiceOptions& options) {
+  std::unique_ptr<Service> service(new Service());
+  auto state = std::make_unique<ServiceState>();
+  state->options = options;
+  state->gpu = &gpu;
+
+  std::filesystem::path uploads;
+  api::SessionOptions session;
+  session.probe_bytes = options.budgets.probe_bytes;
+  session.lighting_bytes = options.budgets.lighting_bytes;
+  session.scene_bytes = options.budgets.scene_bytes;
+  session.shadow_bytes = options.budgets.shadow_bytes;
+  if (options.cache_dir) {
+    session.disk_cache = *options.cache_dir / "lighting";
+    uploads = *options.cache_dir / "uploads";
+  } else {
+    PEM_TRY(temporary, make_temporary_folder());
+    uploads = temporary;
+    service->temporary_uploads_ = temporary;
+  }
+  PEM_TRY(render_session, api::RenderSession::create(gpu, session));
+  state->session = std::move(render_session);
+  PEM_TRY(probes, ProbeStore::open(uploads / "probes"));
+  state->probes = std::move(probes);
+  PEM_TRY(scenes, SceneStore::open(uploads / "scenes"));
+  state->scenes = std::move(scenes);
+  state->queue = std::make_unique<RenderQueue>(options.queue_length, options.concurrent_renders);
+  state->results = std::make_unique<LruCache<EncodedRender>>(options.budgets.result_bytes);
+  if (options.token_file) {
+    PEM_TRY(auth, BearerAuth::from_file(*options.token_file));
+    state->auth = std::move(auth);
+  }
+  state->default_probe = default_probe_record();
+  state->default_scene = default_scene_record();
+
+  service->http_ = std::make_unique<httplib::Server>();
+  configure_http(*service->http_, *state);
+  for (auto routes : {health_routes(*state), probe_routes(*state), scene_routes(*state), render_routes(*state)}) {
+    add_routes(*service->http_, *state, routes);
+    for (const Route& r : routes) service->route_names_.push_back(r.name);
+  }
+  service->state_ = std::move(state);
+  return service;
+}
+
+Service::~Service() {
+  if (state_) state_->queue->drain();
+  if (!temporary_uploads_.empty()) {
+    std::error_code ec;
+    std::filesystem::remove_all(temporary_uploads_, ec);
+  }
+}
+
+Expected<int> Service::bind() {
+  const ServiceOptions& o = state_->options;
+  const int port = o.port == 0 ? http_->bind_to_any_port(o.host) : (http_->bind_to_port(o.host, o.port) ? o.port : -1);
+  if (port < 0)
+    return make_error(ErrorCode::Io, "cannot listen on " + o.host + ":" + std::to_string(o.port) +
+                                         " (in use, or not an address of this machine)");
+  return port;
+}
+
+Status Service::serve() {
+  state_->log.event("listening", {{"device", state_->gpu->info().name},
+                                  {"concurrent_renders", state_->options.concurrent_renders},
+                                  {"queue_length", state_->options.queue_length}});
+  const bool clean = http_->listen_after_bind();
+  state_->queue->drain();
+  state_->log.event("stopped");
+  if (!clean && !state_->draining) return make_error(ErrorCode::Io, "the listening socket failed");
+  return ok_status();
+}
+
+void Service::stop() {
+  if (state_->draining.exchange(true)) return;
+  state_->log.event("draining", {{"queued", state_->queue->depth()}, {"running", state_->queue->running()}});
+  http_->stop();
+}
+
+}  // namespace pem::server

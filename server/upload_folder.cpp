@@ -1,0 +1,53 @@
+#include "upload_folder.hpp"
+
+#include <atomic>
+#include <fstream>
+#include <sstream>
+
+#include <unistd.h>
+
+namespace pem::server {
+
+std::filesystem::path staging_path(const std::filesystem::path& final_path) {
+  static std::atomic<uint64_t> counter{0};
+  return final_path.parent_path() / (".staging-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
+                                     final_path.filename().string());
+}
+
+Status write_file_atomically(const std::filesystem::path& path, std::span<const uint8_t> bytes) {
+  const std::filesystem::path temp = staging_path(path);
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(temp, ec);
+      return make_error(ErrorCode::Io, "cannot write " + temp.string());
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(temp, path, ec);
+  if (ec) {
+    std::filesystem::remove(temp, ec);
+    return make_error(ErrorCode::Io, "cannot rename into " + path.string());
+  }
+  return ok_status();
+}
+
+Expected<std::string> read_text_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return make_error(ErrorCode::NotFound, "cannot open " + path.string());
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+bool is_content_id(const std::string& id) {
+  if (id.size() != 32) return false;
+  for (char c : id)
+    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'))) return false;
+  return true;
+}
+
+}  // namespace pem::server

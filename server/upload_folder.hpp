@@ -1,0 +1,22 @@
+#pragma once
+// The folder uploaded probes and scenes are kept in, one entry per content id. Writes go
+// to a temporary name first and are renamed into place, so a crash never leaves a
+// half-written entry under its id.
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+
+#include "core/expected.hpp"
+
+namespace pem::server {
+
+// Writes `bytes` to `path` through a temporary file in the same folder and a rename.
+Status write_file_atomically(const std::filesystem::path& path, std::span<const uint8_t> bytes);
+Expected<std::string> read_text_file(const std::filesystem::path& path);
+// A fresh, private folder name beside `final_path` for building an entry before its rename.
+std::filesystem::path staging_path(const std::filesystem::path& final_path);
+// Content ids are 32 lowercase hex digits; anything else never reaches the file system.
+bool is_content_id(const std::string& id);
+
+}  // namespace pem::server
