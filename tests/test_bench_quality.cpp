@@ -218,9 +218,9 @@ TEST(BenchQuality, EndToEndTinyCaseListsEveryPointWithFiniteErrors) {
   const auto t = tiny_case("e2e");
   ASSERT_NO_FATAL_FAILURE(write_traced_reference(t));
 
-  const int rc = run({"quality", "--cases", t.cases.string(), "--out", t.out.string(), "--test-sweep"});
-  if (rc == 69) GTEST_SKIP() << "no Vulkan device";
-  ASSERT_EQ(rc, 0);
+  // The case and its reference are made above, so nothing can be absent: any failure,
+  // a GPU one (exit 69) included, fails the test.
+  ASSERT_EQ(run({"quality", "--cases", t.cases.string(), "--out", t.out.string(), "--test-sweep"}), 0);
   std::ifstream in(t.out / "quality.json");
   ASSERT_TRUE(in);
   const auto j = nlohmann::json::parse(in);
@@ -269,10 +269,9 @@ TEST(BenchQuality, DecomposeMeasuresEveryVariantAtBothPresetsAndTheTracer) {
   const auto t = tiny_case("decompose");
   ASSERT_NO_FATAL_FAILURE(write_traced_reference(t));
 
-  const int rc = run({"quality", "--cases", t.cases.string(), "--out", t.out.string(), "--decompose",
-                      "--samples-visibility", "4", "--samples-reference", "8"});
-  if (rc == 69) GTEST_SKIP() << "no Vulkan device";
-  ASSERT_EQ(rc, 0);
+  ASSERT_EQ(run({"quality", "--cases", t.cases.string(), "--out", t.out.string(), "--decompose",
+                 "--samples-visibility", "4", "--samples-reference", "8"}),
+            0);
   std::ifstream in(t.out / "decomposition.json");
   ASSERT_TRUE(in);
   const auto j = nlohmann::json::parse(in);
