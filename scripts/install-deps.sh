@@ -9,6 +9,7 @@ packages=(
   glslang-tools glslang-dev spirv-tools
   libglm-dev libtinygltf-dev libopenimageio-dev
   libcpp-httplib-dev nlohmann-json3-dev libgtest-dev libembree-dev
+  python3-matplotlib
 )
 
 missing=()
