@@ -2,7 +2,7 @@
 // the fast levels' exponents and the choice of the blend between levels (docs/pem.md).
 // Not a test: run by hand.
 //
-//   bench_pem --bench [--budget S] [--probe FILE] [--plot OUT.png]   GPU grid: N x probe size x filter
+//   bench_pem --bench [--budget S] [--probe FILE] [--json OUT.json]  GPU grid: N x probe size x filter
 //   bench_pem --fit                                 fit s_k = a / V_k - b (CPU, double)
 //   bench_pem --errors [--width W] [--n N]          fast vs exact per level (CPU reference)
 //   bench_pem --lookup [--width W] [--lambda]       lookup error of blends, synthetic sky
@@ -15,12 +15,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <numbers>
 #include <random>
 #include <string>
 #include <vector>
 
 #include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
 
 #include "gpu/context.hpp"
 #include "image/image_io.hpp"
@@ -29,7 +31,6 @@
 #include "pem/pem_stack.hpp"
 #include "probe/equirect.hpp"
 #include "probe/median_cut.hpp"
-#include "series_plot.hpp"
 
 namespace {
 
@@ -580,46 +581,48 @@ int run_pole() {
 // The probe widths the build grid measures.
 constexpr uint32_t kBenchWidths[] = {256, 1024, 2048};
 
-// The build figure of docs/pem.md: time per probe size against N for each filter, and
-// the ratio to the same probe's N = 1 build.
+// One point of the build grid; the grid as JSON (docs/pem-build.json) is what
+// scripts/plot_figures.py draws docs/pem-build.png from.
 struct BenchPoint {
   uint32_t width = 0, n = 0;
   bool exact = false;
-  double seconds = 0.0, ratio = 0.0;
+  double seconds = 0.0, gpu_seconds = 0.0, ratio = 0.0;
+  size_t stack_bytes = 0, device_bytes = 0;
+  double lobe_evaluations = 0.0;
+  uint32_t submissions = 0;
 };
 
-int write_bench_plot(const std::vector<BenchPoint>& points, const std::string& path) {
-  std::vector<pem::cli::SeriesPanel> panels{{"FAST BUILD", "LIGHTS N", "S", {}},
-                                           {"EXACT BUILD", "LIGHTS N", "S", {}},
-                                           {"ALL N STACKS / ONE STACK", "LIGHTS N", "RATIO", {}}};
-  for (bool exact : {false, true})
-    for (uint32_t width : kBenchWidths) {
-      pem::cli::Series time{std::to_string(width) + (exact ? " EXACT" : " FAST"), {}}, ratio = time;
-      for (const BenchPoint& p : points)
-        if (p.exact == exact && p.width == width) {
-          time.points.emplace_back(p.n, p.seconds);
-          if (p.n > 1) ratio.points.emplace_back(p.n, p.ratio);
-        }
-      if (time.points.empty()) continue;
-      panels[exact ? 1 : 0].series.push_back(time);
-      panels[2].series.push_back(ratio);
-    }
-  for (auto& s : panels[0].series) s.label = s.label.substr(0, s.label.find(' '));
-  for (auto& s : panels[1].series) s.label = s.label.substr(0, s.label.find(' '));
-  pem::cli::PlotLayout layout;
-  layout.columns = 3;
-  pem::EncodeOptions png;
-  png.format = pem::ImageFormat::Png;
-  auto written = pem::write_image(path, pem::cli::plot_series(panels, layout), png);
-  if (!written.ok()) {
-    std::fprintf(stderr, "%s\n", written.error().message.c_str());
+int write_bench_json(const std::vector<BenchPoint>& points, const std::string& device, double budget,
+                     const std::string& path) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const BenchPoint& p : points)
+    rows.push_back({{"probe_width", p.width},
+                    {"lights", p.n},
+                    {"filter", p.exact ? "exact" : "fast"},
+                    {"build_s", p.seconds},
+                    {"gpu_s", p.gpu_seconds},
+                    {"ratio_to_one_light", p.ratio},
+                    {"stack_bytes", p.stack_bytes},
+                    {"device_bytes", p.device_bytes},
+                    {"loop_iterations", p.lobe_evaluations},
+                    {"submissions", p.submissions}});
+  const nlohmann::json j = {{"device", device},
+                            {"exact_budget_s", budget},
+                            {"times", "wall seconds of build_pem_set_gpu including upload and readback; fast: median "
+                                      "of eleven builds, exact: one build"},
+                            {"points", rows}};
+  std::ofstream out(path);
+  out << j.dump(2) << "\n";
+  out.close();
+  if (!out) {
+    std::fprintf(stderr, "cannot write %s\n", path.c_str());
     return 1;
   }
   std::printf("# wrote %s\n", path.c_str());
   return 0;
 }
 
-int run_bench(double budget, const std::string& probe_file, const std::string& plot_file) {
+int run_bench(double budget, const std::string& probe_file, const std::string& json_file) {
   auto ctx = pem::gpu::Context::create(pem::gpu::context_options_from_environment());
   if (!ctx.ok()) {
     std::fprintf(stderr, "no Vulkan context: %s\n", ctx.error().message.c_str());
@@ -688,7 +691,8 @@ int run_bench(double budget, const std::string& probe_file, const std::string& p
         if (n == 1) t1[fi] = stats.seconds;
         if (f == pem::PemFilter::Exact && stats.gpu_seconds > 0.05)
           exact_rate = double(stats.lobe_evaluations) / stats.gpu_seconds;
-        points.push_back({width, n, fi == 1, stats.seconds, t1[fi] > 0 ? stats.seconds / t1[fi] : 0.0});
+        points.push_back({width, n, fi == 1, stats.seconds, stats.gpu_seconds, t1[fi] > 0 ? stats.seconds / t1[fi] : 0.0,
+                          sets[fi].bytes(), stats.device_bytes, double(stats.lobe_evaluations), stats.submissions});
         std::printf("%6u %4u %6s %9.3f %9.3f %8.2f %12zu %12zu %10.3g %8u\n", width, n, fi == 0 ? "fast" : "exact",
                     stats.seconds, stats.gpu_seconds, t1[fi] > 0 ? stats.seconds / t1[fi] : 0.0, sets[fi].bytes(),
                     stats.device_bytes, double(stats.lobe_evaluations), stats.submissions);
@@ -715,7 +719,7 @@ int run_bench(double budget, const std::string& probe_file, const std::string& p
       std::printf("\n");
     }
   }
-  return plot_file.empty() ? 0 : write_bench_plot(points, plot_file);
+  return json_file.empty() ? 0 : write_bench_json(points, gpu.info().name, budget, json_file);
 }
 
 }  // namespace
@@ -730,7 +734,7 @@ pem::Image load_shared_probe(const std::string& name) {
 }
 
 int main(int argc, char** argv) {
-  std::string mode = "--bench", probe_file, plot_file;
+  std::string mode = "--bench", probe_file, json_file;
   uint32_t width = 256, n = 16;
   double budget = 60.0;
   bool cpu = false, lambda_sweep = false;
@@ -743,13 +747,13 @@ int main(int argc, char** argv) {
     else if (a == "--n" && i + 1 < argc) n = uint32_t(std::stoul(argv[++i]));
     else if (a == "--budget" && i + 1 < argc) budget = std::stod(argv[++i]);
     else if (a == "--probe" && i + 1 < argc) probe_file = argv[++i];
-    else if (a == "--plot" && i + 1 < argc) plot_file = argv[++i];
+    else if (a == "--json" && i + 1 < argc) json_file = argv[++i];
     else if (a == "--cpu") cpu = true;
     else if (a == "--lambda") lambda_sweep = true;
     else {
       std::fprintf(stderr,
                    "usage: bench_pem [--fit | --errors | --bench | --lookup | --lookup-smooth | --diag | --peer]\n"
-                   "                 [--width W] [--n N] [--budget S] [--probe FILE] [--plot OUT.png] [--cpu] [--lambda]\n");
+                   "                 [--width W] [--n N] [--budget S] [--probe FILE] [--json OUT.json] [--cpu] [--lambda]\n");
       return 2;
     }
   }
@@ -777,7 +781,7 @@ int main(int argc, char** argv) {
   } else if (mode == "--errors") {
     run_errors(load(width), {1, n});
   } else {
-    return run_bench(budget, probe_file, plot_file);
+    return run_bench(budget, probe_file, json_file);
   }
   return 0;
 }
