@@ -34,6 +34,7 @@ target_link_libraries(pem_oiio INTERFACE ${OIIO_LIBRARY} ${OIIO_UTIL_LIBRARY} Im
 find_package(TinyGLTF CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(glm CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 find_program(SPIRV_VAL spirv-val REQUIRED)

@@ -14,8 +14,6 @@ int render_command(const Args& args);
 int devices_command(const Args& args);
 int probe_command(const Args& args);
 int diff_command(const Args& args);
-// `bench quality`: bench_quality_command.cpp.
-int bench_command(const Args& args);
 
 // Prints "pemrender: <message>" to stderr and returns the error's exit code.
 int fail(const Error& error);

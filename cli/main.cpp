@@ -14,8 +14,6 @@ void usage(std::FILE* out) {
       "  probe     inspect a probe: statistics and median-cut lights (pemrender probe --help)\n"
       "  diff      relative RMSE and mean FLIP of a render against a reference image, over\n"
       "            covered pixels (pemrender diff --help)\n"
-      "  bench     bench quality: error, time and memory of PEM settings and the reference\n"
-      "            tracer on the reference cases (pemrender bench quality --help)\n"
       "  devices   show the Vulkan device that would be chosen\n"
       "\n"
       "environment: PEM_DEVICE=<name substring> picks a device, PEM_VALIDATION=1 enables\n"
@@ -36,7 +34,6 @@ int main(int argc, char** argv) {
   if (command == "devices") return pem::cli::devices_command(args);
   if (command == "probe") return pem::cli::probe_command(args);
   if (command == "diff") return pem::cli::diff_command(args);
-  if (command == "bench") return pem::cli::bench_command(args);
   if (command == "--help" || command == "-h" || command == "help") {
     usage(stdout);
     return 0;

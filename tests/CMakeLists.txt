@@ -7,6 +7,10 @@ target_link_libraries(pem_tests PRIVATE pem_renderer pem_api pem_cli pem_warning
 # Tests that read ../shared find it relative to the source tree.
 target_compile_definitions(pem_tests PRIVATE PEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(pem_tests PRIVATE ${CMAKE_DL_LIBS})
+# bench_quality's pieces are tested through pem_bench, the program itself by running it.
+target_link_libraries(pem_tests PRIVATE pem_bench)
+target_compile_definitions(pem_tests PRIVATE PEM_BENCH_QUALITY="$<TARGET_FILE:bench_quality>")
+add_dependencies(pem_tests bench_quality)
 # Instrumented builds run several times slower; the reference-tracer cases need the room.
 if(PEM_SANITIZE)
   set(pem_test_timeout 1500)

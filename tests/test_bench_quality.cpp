@@ -1,31 +1,30 @@
-// `pemrender bench quality` and its pieces: the Pareto front, the log-log reading of the
-// tracer's error-time curve, the PNG plot, the image metric, and one tiny end-to-end run.
+// bench_quality and its pieces: the Pareto front, the log-log reading of the tracer's
+// error-time curve, the image metric, and the executable itself on a tiny case.
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "bitmap_font.hpp"
-#include "commands.hpp"
 #include "error_curve.hpp"
 #include "image/image_io.hpp"
 #include "image_metrics.hpp"
 #include "pareto_front.hpp"
-#include "plot_png.hpp"
 #include "reference_job.hpp"
 #include "render_request.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-using pem::cli::TimeAtError;
-using pem::cli::TimeError;
+using pem::bench::TimeAtError;
+using pem::bench::TimeError;
 
 TEST(BenchQuality, ParetoFrontKeepsOnlyUnbeatenPointsInTimeOrder) {
   const std::vector<TimeError> points = {
@@ -40,88 +39,35 @@ TEST(BenchQuality, ParetoFrontKeepsOnlyUnbeatenPointsInTimeOrder) {
       {NAN, 0.001},  // 8: left out
       {8.0, 0.02},  // 9: beaten by 5
   };
-  EXPECT_EQ(pem::cli::pareto_front(points), (std::vector<size_t>{3, 0, 4, 5}));
-  EXPECT_TRUE(pem::cli::pareto_front({}).empty());
+  EXPECT_EQ(pem::bench::pareto_front(points), (std::vector<size_t>{3, 0, 4, 5}));
+  EXPECT_TRUE(pem::bench::pareto_front({}).empty());
 }
 
 TEST(BenchQuality, TimeAtErrorInterpolatesLogLogAndSaysWhenOutsideTheCurve) {
   const std::vector<TimeError> curve = {{1.0, 0.08}, {4.0, 0.04}, {16.0, 0.02}};
   // Halfway between 4 s and 16 s in log error is halfway in log time: 8 s.
-  auto mid = pem::cli::time_at_error(curve, 0.04 * std::sqrt(0.5));
+  auto mid = pem::bench::time_at_error(curve, 0.04 * std::sqrt(0.5));
   ASSERT_TRUE(mid);
   EXPECT_EQ(mid->kind, TimeAtError::Kind::Interpolated);
   EXPECT_NEAR(mid->time, 8.0, 1e-9);
-  auto first = pem::cli::time_at_error(curve, 0.06);
+  auto first = pem::bench::time_at_error(curve, 0.06);
   ASSERT_TRUE(first);
   EXPECT_EQ(first->kind, TimeAtError::Kind::Interpolated);
   EXPECT_NEAR(first->time, std::pow(4.0, std::log(0.06 / 0.08) / std::log(0.5)), 1e-9);
-  auto exact = pem::cli::time_at_error(curve, 0.02);
+  auto exact = pem::bench::time_at_error(curve, 0.02);
   ASSERT_TRUE(exact);
   EXPECT_NEAR(exact->time, 16.0, 1e-9);
 
-  auto easy = pem::cli::time_at_error(curve, 0.1);
+  auto easy = pem::bench::time_at_error(curve, 0.1);
   ASSERT_TRUE(easy);
   EXPECT_EQ(easy->kind, TimeAtError::Kind::AtMost);
   EXPECT_EQ(easy->time, 1.0);
-  auto hard = pem::cli::time_at_error(curve, 0.01);
+  auto hard = pem::bench::time_at_error(curve, 0.01);
   ASSERT_TRUE(hard);
   EXPECT_EQ(hard->kind, TimeAtError::Kind::NotReached);
   EXPECT_EQ(hard->time, 16.0);
-  EXPECT_FALSE(pem::cli::time_at_error({}, 0.01));
-  EXPECT_FALSE(pem::cli::time_at_error(curve, 0.0));
-}
-
-size_t pixels_near(const pem::Image& img, const pem::cli::Rgb& c) {
-  size_t n = 0;
-  for (size_t i = 0; i < img.pixels.size(); i += 3)
-    n += std::abs(img.pixels[i] - c[0]) < 0.02f && std::abs(img.pixels[i + 1] - c[1]) < 0.02f &&
-         std::abs(img.pixels[i + 2] - c[2]) < 0.02f;
-  return n;
-}
-
-TEST(BenchQuality, PlotHasOnePanelPerCaseAndDrawsMarkersFrontAndLabels) {
-  pem::cli::PlotPanel a{"case_a", {{0.1, 0.05}, {0.3, 0.02}, {1.0, 0.015}}, {{0.5, 0.1}, {2.0, 0.05}, {8.0, 0.01}}};
-  pem::cli::PlotPanel b{"case_b", {{0.2, 0.03}}, {{1.0, 0.02}}};
-  pem::cli::PlotLayout layout;
-  layout.panel_width = 300;
-  layout.panel_height = 200;
-  const auto img = pem::cli::plot_error_time({a, b}, layout);
-  EXPECT_EQ(img.width, 600u);
-  EXPECT_EQ(img.height, 200u);
-  EXPECT_EQ(img.channels, 3u);
-  const size_t white = pixels_near(img, {1, 1, 1});
-  EXPECT_GT(img.width * img.height - white, 2000u);         // axes, grid, text, markers
-  EXPECT_GT(pixels_near(img, {0.10f, 0.35f, 0.80f}), 40u);  // PEM squares
-  EXPECT_GT(pixels_near(img, {0.85f, 0.20f, 0.10f}), 40u);  // reference diamonds
-  EXPECT_GT(pixels_near(img, {0.10f, 0.60f, 0.20f}), 40u);  // the front
-  // Four panels in three columns: two rows.
-  const auto grid = pem::cli::plot_error_time({a, b, a, b}, layout);
-  EXPECT_EQ(grid.width, 900u);
-  EXPECT_EQ(grid.height, 400u);
-  // No points at all still draws axes.
-  const auto empty = pem::cli::plot_error_time({}, layout);
-  EXPECT_EQ(empty.width, 300u);
-  EXPECT_LT(pixels_near(empty, {1, 1, 1}), size_t(300 * 200));
-  // And it encodes.
-  pem::EncodeOptions png;
-  png.format = pem::ImageFormat::Png;
-  EXPECT_TRUE(pem::encode_image(img, png).ok());
-}
-
-TEST(BenchQuality, BitmapFontDrawsDigitsInsideTheirBox) {
-  auto img = pem::Image::make(40, 12, 3, 1.0f);
-  pem::cli::draw_text(img, 1, 1, "0.5%", 2, {0, 0, 0});
-  EXPECT_EQ(pem::cli::text_width("0.5%", 2), 30);
-  size_t dark = 0;
-  for (uint32_t y = 0; y < img.height; ++y)
-    for (uint32_t x = 0; x < img.width; ++x) {
-      const bool ink = img.at(x, y)[0] < 0.5f;
-      dark += ink;
-      if (ink) {
-        EXPECT_TRUE(x >= 1 && x < 31 && y >= 1 && y < 11) << x << "," << y;
-      }
-    }
-  EXPECT_GT(dark, 40u);
+  EXPECT_FALSE(pem::bench::time_at_error({}, 0.01));
+  EXPECT_FALSE(pem::bench::time_at_error(curve, 0.0));
 }
 
 TEST(BenchQuality, CompareImagesUsesCoveredPixelsOrAll) {
@@ -191,26 +137,62 @@ void write_traced_reference(const TinyCase& t) {
   ASSERT_TRUE(pem::write_image(t.cases / "tiny.exr", traced->frame, {}).ok());
 }
 
-int run(const std::vector<std::string>& args) { return pem::cli::bench_command(args); }
+std::string shell_quoted(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
 
-TEST(BenchQuality, BadInputGivesAnErrorExitCodeNotACrash) {
-  const auto t = tiny_case("bad");
-  EXPECT_EQ(run({"quality", "--cases", (t.root / "missing").string(), "--out", t.out.string()}), 66);
-  EXPECT_EQ(run({"nonsense"}), 64);
-  EXPECT_EQ(run({"quality", "--bogus"}), 64);
-  EXPECT_EQ(run({"quality", "--decompose", "--samples-visibility", "0"}), 64);
-  EXPECT_EQ(run({"quality", "--decompose", "--samples-reference", "many"}), 64);
+// The exit status of bench_quality run with `args`; its standard output goes to `stdout_file`
+// where one is given, else with its errors to the test's log.
+int run(const std::vector<std::string>& args, const fs::path& stdout_file = {}) {
+  std::string command = shell_quoted(PEM_BENCH_QUALITY);
+  for (const auto& a : args) command += " " + shell_quoted(a);
+  if (!stdout_file.empty()) command += " >" + shell_quoted(stdout_file.string());
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+TEST(BenchQuality, HelpDescribesEveryOptionAndExitsZero) {
+  const fs::path out = fs::temp_directory_path() / ("pem_bench_quality_help_" + std::to_string(::getpid()));
+  ASSERT_EQ(run({"--help"}, out), 0);
+  std::ifstream in(out);
+  const std::string help((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* option : {"--cases", "--out", "--sweep", "--case", "--device", "--decompose", "--samples-visibility",
+                             "--samples-reference"})
+    EXPECT_NE(help.find(option), std::string::npos) << option;
+  EXPECT_NE(help.find("small"), std::string::npos);
+  fs::remove(out);
+}
+
+TEST(BenchQuality, UsageErrorsExit64) {
+  EXPECT_EQ(run({"--bogus"}), 64);
+  EXPECT_EQ(run({"quality"}), 64);
+  EXPECT_EQ(run({"--sweep", "huge"}), 64);
+  EXPECT_EQ(run({"--decompose", "--samples-visibility", "0"}), 64);
+  EXPECT_EQ(run({"--decompose", "--samples-reference", "many"}), 64);
+  EXPECT_EQ(run({"--cases"}), 64);
+}
+
+TEST(BenchQuality, MissingCasesOrReferenceExit66) {
+  const auto t = tiny_case("missing");
+  EXPECT_EQ(run({"--cases", (t.root / "missing").string(), "--out", t.out.string()}), 66);
   // The reference image is missing.
-  EXPECT_EQ(run({"quality", "--cases", t.cases.string(), "--out", t.out.string()}), 66);
-  // It has the wrong size.
-  EXPECT_TRUE(pem::write_image(t.cases / "tiny.exr", pem::Image::make(16, 24, 4, 0.5f), {}).ok());
-  EXPECT_EQ(run({"quality", "--cases", t.cases.string(), "--out", t.out.string()}), 64);
-  // A case that is not JSON.
-  std::ofstream(t.cases / "broken.json") << "{ not json";
-  EXPECT_EQ(run({"quality", "--cases", t.cases.string(), "--out", t.out.string()}), 64);
-  // An empty folder.
+  EXPECT_EQ(run({"--cases", t.cases.string(), "--out", t.out.string()}), 66);
   fs::create_directories(t.root / "empty");
-  EXPECT_EQ(run({"quality", "--cases", (t.root / "empty").string()}), 66);
+  EXPECT_EQ(run({"--cases", (t.root / "empty").string(), "--out", t.out.string()}), 66);
+  fs::remove_all(t.root);
+}
+
+TEST(BenchQuality, InvalidCaseExit64) {
+  const auto t = tiny_case("invalid");
+  // A reference of the wrong size.
+  EXPECT_TRUE(pem::write_image(t.cases / "tiny.exr", pem::Image::make(16, 24, 4, 0.5f), {}).ok());
+  EXPECT_EQ(run({"--cases", t.cases.string(), "--out", t.out.string()}), 64);
+  // A case that is not JSON.
+  EXPECT_TRUE(pem::write_image(t.cases / "tiny.exr", pem::Image::make(24, 24, 4, 0.5f), {}).ok());
+  std::ofstream(t.cases / "broken.json") << "{ not json";
+  EXPECT_EQ(run({"--cases", t.cases.string(), "--out", t.out.string()}), 64);
   fs::remove_all(t.root);
 }
 
@@ -220,7 +202,7 @@ TEST(BenchQuality, EndToEndTinyCaseListsEveryPointWithFiniteErrors) {
 
   // The case and its reference are made above, so nothing can be absent: any failure,
   // a GPU one (exit 69) included, fails the test.
-  ASSERT_EQ(run({"quality", "--cases", t.cases.string(), "--out", t.out.string(), "--test-sweep"}), 0);
+  ASSERT_EQ(run({"--cases", t.cases.string(), "--out", t.out.string(), "--sweep", "small"}), 0);
   std::ifstream in(t.out / "quality.json");
   ASSERT_TRUE(in);
   const auto j = nlohmann::json::parse(in);
@@ -256,9 +238,6 @@ TEST(BenchQuality, EndToEndTinyCaseListsEveryPointWithFiniteErrors) {
   EXPECT_TRUE(j["cases"][0]["summary"].contains("tracer_time_kind"));
   EXPECT_TRUE(j["device"]["name"].is_string());
   EXPECT_TRUE(j["date"].is_string());
-  auto png = pem::read_image(t.out / "quality.png");
-  ASSERT_TRUE(png.ok());
-  EXPECT_GT(png->width, 100u);
   std::ifstream md(t.out / "quality.md");
   const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   EXPECT_NE(table.find("| error | FLIP | cold s |"), std::string::npos);
@@ -269,8 +248,8 @@ TEST(BenchQuality, DecomposeMeasuresEveryVariantAtBothPresetsAndTheTracer) {
   const auto t = tiny_case("decompose");
   ASSERT_NO_FATAL_FAILURE(write_traced_reference(t));
 
-  ASSERT_EQ(run({"quality", "--cases", t.cases.string(), "--out", t.out.string(), "--decompose",
-                 "--samples-visibility", "4", "--samples-reference", "8"}),
+  ASSERT_EQ(run({"--cases", t.cases.string(), "--out", t.out.string(), "--decompose", "--samples-visibility", "4",
+                 "--samples-reference", "8"}),
             0);
   std::ifstream in(t.out / "decomposition.json");
   ASSERT_TRUE(in);

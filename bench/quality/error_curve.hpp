@@ -6,7 +6,7 @@
 
 #include "pareto_front.hpp"
 
-namespace pem::cli {
+namespace pem::bench {
 
 struct TimeAtError {
   enum class Kind {
@@ -23,4 +23,4 @@ struct TimeAtError {
 // when the curve is empty or `error` is not positive.
 std::optional<TimeAtError> time_at_error(const std::vector<TimeError>& curve, double error);
 
-}  // namespace pem::cli
+}  // namespace pem::bench

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <string>
 
-namespace pem::cli {
+namespace pem::bench {
 namespace {
 
 // A "Name:   1234 kB" line of /proc/self/status, in bytes; 0 when absent.
@@ -54,4 +54,4 @@ uint64_t peak_increase(const PeakWindow& window, uint64_t lifetime_peak_at_open)
   return now > lifetime_peak_at_open ? now - lifetime_peak_at_open : 0;
 }
 
-}  // namespace pem::cli
+}  // namespace pem::bench

@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace pem::cli {
+namespace pem::bench {
 
 struct TimeError {
   double time = 0;   // seconds
@@ -15,4 +15,4 @@ struct TimeError {
 // higher error. Points with a non-finite or non-positive coordinate are left out.
 std::vector<size_t> pareto_front(const std::vector<TimeError>& points);
 
-}  // namespace pem::cli
+}  // namespace pem::bench

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace pem::cli {
+namespace pem::bench {
 
 std::optional<TimeAtError> time_at_error(const std::vector<TimeError>& curve, double error) {
   if (curve.empty() || !(error > 0)) return std::nullopt;
@@ -21,4 +21,4 @@ std::optional<TimeAtError> time_at_error(const std::vector<TimeError>& curve, do
   return TimeAtError{TimeAtError::Kind::NotReached, slowest};
 }
 
-}  // namespace pem::cli
+}  // namespace pem::bench

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-namespace pem::cli {
+namespace pem::bench {
 
 std::vector<size_t> pareto_front(const std::vector<TimeError>& points) {
   std::vector<size_t> order;
@@ -28,4 +28,4 @@ std::vector<size_t> pareto_front(const std::vector<TimeError>& points) {
   return front;
 }
 
-}  // namespace pem::cli
+}  // namespace pem::bench

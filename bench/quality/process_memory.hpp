@@ -1,8 +1,8 @@
 #pragma once
-// The process's resident memory, for the peak-memory column of `bench quality`.
+// The process's resident memory, for the peak-memory column of bench_quality.
 #include <cstdint>
 
-namespace pem::cli {
+namespace pem::bench {
 
 struct PeakWindow {
   bool reset = false;      // the kernel's high-water mark was reset (/proc/self/clear_refs)
@@ -18,4 +18,4 @@ uint64_t peak_increase(const PeakWindow& window, uint64_t lifetime_peak_at_open)
 // getrusage(RUSAGE_SELF).ru_maxrss in bytes.
 uint64_t lifetime_peak_rss();
 
-}  // namespace pem::cli
+}  // namespace pem::bench
