@@ -16,8 +16,6 @@ int probe_command(const Args& args);
 int diff_command(const Args& args);
 // The HTTP service: serve_command.cpp over server/.
 int serve_command(const Args& args);
-// `bench quality`: bench_quality_command.cpp.
-int bench_command(const Args& args);
 
 // Prints "pemrender: <message>" to stderr and returns the error's exit code.
 int fail(const Error& error);

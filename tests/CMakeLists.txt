@@ -10,6 +10,10 @@ target_compile_definitions(pem_tests PRIVATE PEMRENDER_BINARY="$<TARGET_FILE:pem
 # Tests that read ../shared find it relative to the source tree.
 target_compile_definitions(pem_tests PRIVATE PEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(pem_tests PRIVATE ${CMAKE_DL_LIBS})
+# bench_quality's pieces are tested through pem_bench, the program itself by running it.
+target_link_libraries(pem_tests PRIVATE pem_bench)
+target_compile_definitions(pem_tests PRIVATE PEM_BENCH_QUALITY="$<TARGET_FILE:bench_quality>")
+add_dependencies(pem_tests bench_quality)
 # Instrumented builds run several times slower; the reference-tracer cases need the room.
 if(PEM_SANITIZE)
   set(pem_test_timeout 1500)
@@ -20,3 +24,13 @@ gtest_discover_tests(pem_tests
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   PROPERTIES ENVIRONMENT "PEM_VALIDATION=1" TIMEOUT ${pem_test_timeout}
   DISCOVERY_TIMEOUT 60)
+
+# Debian's python3-matplotlib belongs to Debian's interpreter; a python3 earlier on PATH
+# (pyenv, a virtualenv) may lack it, so /usr/bin is looked in first.
+find_program(PEM_PYTHON3 python3 HINTS /usr/bin REQUIRED)
+foreach(check quality_figure_is_a_png_of_the_documented_size pem_build_figure_is_a_png_of_the_documented_size
+        every_docs_figure_is_drawn_from_the_committed_json)
+  add_test(NAME plot_figures.${check}
+           COMMAND ${PEM_PYTHON3} -m unittest -v test_plot_figures.PlotFigures.test_${check}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+endforeach()
