@@ -1,6 +1,9 @@
 #include "service.hpp"
 
+#include <cstdint>
 #include <cstdlib>
+
+#include <sys/socket.h>
 
 #include <httplib.h>
 
@@ -51,6 +54,14 @@ Expected<std::filesystem::path> make_temporary_folder() {
   return std::filesystem::path(pattern);
 }
 
+// Content-Length as a number; an unparsable one counts as too large.
+uint64_t content_length(const httplib::Request& req) {
+  const std::string text = req.get_header_value("Content-Length");
+  if (text.empty()) return 0;
+  if (text.find_first_not_of("0123456789") != std::string::npos || text.size() > 19) return UINT64_MAX;
+  return std::stoull(text);
+}
+
 void configure_http(httplib::Server& http, ServiceState& state) {
   const ServiceOptions& o = state.options;
   http.new_task_queue = [threads = o.http_threads] { return new httplib::ThreadPool(threads); };
@@ -59,6 +70,32 @@ void configure_http(httplib::Server& http, ServiceState& state) {
   http.set_write_timeout(std::chrono::seconds(30));
   http.set_keep_alive_max_count(100);
   http.set_keep_alive_timeout(5);
+  // httplib's default options add SO_REUSEPORT, which would let a second service bind the
+  // same port and silently take half its connections.
+  http.set_socket_options([](socket_t sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
+  // Bodies are judged by their headers before a byte of them is read: httplib applies its
+  // payload limit to Content-Length bodies only, so chunked ones are refused (411).
+  http.set_pre_routing_handler([&state](const httplib::Request& req, httplib::Response& res) {
+    // The body stays unread, so the connection cannot carry another request.
+    if (req.has_header("Transfer-Encoding")) {
+      res.set_header("Connection", "close");
+      send_problem(res, problem(411, "send the body with a Content-Length (chunked request bodies are not taken)"));
+      state.metrics.count_request("unrouted", res.status, 0.0);
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    const uint64_t length = content_length(req);
+    if (length > state.options.limits.body_bytes) {
+      res.set_header("Connection", "close");
+      send_problem(res, problem(413, "the body's " + std::to_string(length) + " bytes are more than the limit of " +
+                                         std::to_string(state.options.limits.body_bytes)));
+      state.metrics.count_request("unrouted", res.status, 0.0);
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
   // Statuses httplib answers itself (no route, body over the limit, unparsable request)
   // get a problem body too.
   http.set_error_handler(httplib::Server::HandlerWithResponse([&state](const httplib::Request& req,

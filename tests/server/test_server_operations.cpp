@@ -91,7 +91,9 @@ TEST_F(ServerOperations, AFloodAgainstAQueueOfOneGets429sAndNo5xx) {
       const nlohmann::json body{{"width", 64 + i}, {"height", 64}, {"quality", "draft"}};
       auto r = client().Post("/v1/renders", body.dump(), "application/json");
       if (!r) return -1;
-      if (r->status == 429) EXPECT_EQ(r->get_header_value("Retry-After"), "1");
+      if (r->status == 429) {
+        EXPECT_EQ(r->get_header_value("Retry-After"), "1");
+      }
       return r->status;
     }));
   int ok = 0, refused = 0;
