@@ -13,6 +13,8 @@ layout(local_size_x = 8, local_size_y = 8) in;
 #include "camera.glsl"
 #include "equirect.glsl"
 #include "material_model.glsl"
+#include "light_frame.glsl"
+#include "pem_level_entry.glsl"
 
 layout(std430, binding = 0) readonly buffer Position { vec4 position[]; };
 layout(std430, binding = 1) readonly buffer Normal { vec4 normal[]; };
@@ -21,52 +23,39 @@ layout(std430, binding = 3) readonly buffer Surface { vec4 surface[]; };  // met
 layout(std430, binding = 4) readonly buffer Emission { vec4 emission[]; };
 layout(std430, binding = 5) readonly buffer Face { vec4 face[]; };  // the triangle's normal
 layout(std430, binding = 6) readonly buffer ShadowDepth { float shadow_depth[]; };
-// First the kShadowTaps taps of a 2D Gaussian of unit variance per axis (xy: the blocker
-// search's, zw: the filter's), then per light: right, up, forward (xyz, w: 1 / half extent),
-// origin, (spread, -, -, -), and the direction each filter tap stands for
-// (lit_shading_pass.cpp makes them all).
-layout(std430, binding = 7) readonly buffer ShadowFrames { vec4 shadow_frame[]; };
+// lit_shading_pass.cpp makes them all.
+layout(std430, binding = 7) readonly buffer ShadowFrames {
+  ShadowTap shadow_taps[kShadowTaps];
+  LightFrame light_frames[];
+};
 layout(std430, binding = 8) readonly buffer PemTexels { float pem[]; };
-// Per light, per built level: (texel offset, width, height, -), footprint (x0, y0, w, h),
-// the means of the top and bottom rows (float bits; w = 1: blend toward them at the poles).
-layout(std430, binding = 9) readonly buffer PemTable { uvec4 pem_table[]; };
+// Per light, per built level.
+layout(std430, binding = 9) readonly buffer PemTable { PemLevelEntry pem_table[]; };
 layout(std430, binding = 10) readonly buffer LevelVariance { float level_variance[]; };  // per built level
 layout(std430, binding = 11) buffer Frame { vec4 frame[]; };
 #define PROBE_BINDING 12
 #include "probe_buffers.glsl"
-// VIS_i traced per pixel and light (pixel-major), used where batch.w = 1.
+// VIS_i traced per pixel and light (pixel-major), used where params.traced = 1.
 layout(std430, binding = 16) readonly buffer TracedVisibility { float traced_visibility[]; };
 
-layout(push_constant) uniform Params {
-  vec4 eye;
-  vec4 right;       // camera right, w tan_half_x
-  vec4 up;          // camera up, w tan_half_y
-  vec4 shading;     // uniform g (mode 1), floats per probe buffer (bits), cos R, sin R
-  vec4 background;  // rgb, w: 0 probe, 1 transparent, 2 colour
-  uvec4 size;       // frame w, h; probe w, h
-  uvec4 counts;     // lights, shadow map size, built levels, mode
-  // The lights whose maps this dispatch has (first, count): maps come in buffers that fit
-  // the device's storage range; z = 1: add to the frame the earlier dispatches wrote;
-  // w = 1: VIS from the traced buffer, no maps.
-  uvec4 batch;
-} params;
+#include "shade_lit_params.glsl"
 
-vec3 probe_texel(uint x, uint y) { return probe_rgb(x, y, params.size.z, floatBitsToUint(params.shading.y)); }
+vec3 probe_texel(uint x, uint y) { return probe_rgb(x, y, params.probe_size.x, params.floats_per_probe_buffer); }
 
 vec3 probe_lookup(vec3 world_dir) {
-  vec2 uv = direction_to_uv(world_to_probe(world_dir, params.shading.zw));
-  Bilinear b = bilinear_taps(uv, params.size.z, params.size.w);
+  vec2 uv = direction_to_uv(world_to_probe(world_dir, params.rotation));
+  Bilinear b = bilinear_taps(uv, params.probe_size.x, params.probe_size.y);
   vec3 top = mix(probe_texel(b.x.x, b.y.x), probe_texel(b.x.y, b.y.x), b.t.x);
   vec3 bottom = mix(probe_texel(b.x.x, b.y.y), probe_texel(b.x.y, b.y.y), b.t.x);
   return mix(top, bottom, b.t.y);
 }
 
-// level: (texel offset, width, height, -); footprint: (x0, y0, width, height). Zero outside.
-vec3 pem_texel(uvec4 level, uvec4 fp, uint x, uint y) {
-  if (y < fp.y || y >= fp.y + fp.w) return vec3(0.0);
-  uint dx = (x - fp.x) & (level.y - 1u);  // level widths are powers of two
-  if (dx >= fp.z) return vec3(0.0);
-  uint i = level.x + ((y - fp.y) * fp.z + dx) * 3u;
+// Zero outside the level's footprint.
+vec3 pem_texel(PemLevelEntry level, uint x, uint y) {
+  if (y < level.footprint_y0 || y >= level.footprint_y0 + level.footprint_height) return vec3(0.0);
+  uint dx = (x - level.footprint_x0) & (level.width - 1u);  // level widths are powers of two
+  if (dx >= level.footprint_width) return vec3(0.0);
+  uint i = level.texel_offset + ((y - level.footprint_y0) * level.footprint_width + dx) * 3u;
   return vec3(pem[i], pem[i + 1u], pem[i + 2u]);
 }
 
@@ -77,30 +66,29 @@ vec3 pem_texel(uvec4 level, uvec4 fp, uint x, uint y) {
 struct LevelTaps {
   uint level_index;
   Bilinear b;
-  float pole_t;   // weight of the polar row's mean
-  uint pole_row;  // 2: top, 3: bottom (rows of pem_table)
+  float pole_t;    // weight of the polar row's mean
+  bool top_pole;   // the top row's mean, else the bottom's
 };
 
 LevelTaps level_taps(uint level_index, vec2 uv) {
-  uvec4 level = pem_table[level_index * 4u];
+  PemLevelEntry level = pem_table[level_index];
   LevelTaps t;
   t.level_index = level_index;
-  t.b = bilinear_taps(uv, level.y, level.z);
-  float fy = uv.y * float(level.z) - 0.5;
-  float past = max(-fy, fy - float(level.z - 1u));
-  t.pole_row = fy < 0.0 ? 2u : 3u;
-  t.pole_t = past > 0.0 && pem_table[level_index * 4u + t.pole_row].w != 0u ? min(2.0 * past, 1.0) : 0.0;
+  t.b = bilinear_taps(uv, level.width, level.height);
+  float fy = uv.y * float(level.height) - 0.5;
+  float past = max(-fy, fy - float(level.height - 1u));
+  t.top_pole = fy < 0.0;
+  t.pole_t = past > 0.0 && level.pole_blend != 0u ? min(2.0 * past, 1.0) : 0.0;
   return t;
 }
 
 vec3 pem_sample(uint light, LevelTaps t) {
-  uint row = (light * params.counts.z + t.level_index) * 4u;
-  uvec4 level = pem_table[row], fp = pem_table[row + 1u];
+  PemLevelEntry level = pem_table[light * params.built_levels + t.level_index];
   Bilinear b = t.b;
-  vec3 top = mix(pem_texel(level, fp, b.x.x, b.y.x), pem_texel(level, fp, b.x.y, b.y.x), b.t.x);
-  vec3 bottom = mix(pem_texel(level, fp, b.x.x, b.y.y), pem_texel(level, fp, b.x.y, b.y.y), b.t.x);
+  vec3 top = mix(pem_texel(level, b.x.x, b.y.x), pem_texel(level, b.x.y, b.y.x), b.t.x);
+  vec3 bottom = mix(pem_texel(level, b.x.x, b.y.y), pem_texel(level, b.x.y, b.y.y), b.t.x);
   vec3 v = mix(top, bottom, b.t.y);
-  return t.pole_t > 0.0 ? mix(v, uintBitsToFloat(pem_table[row + t.pole_row].xyz), t.pole_t) : v;
+  return t.pole_t > 0.0 ? mix(v, t.top_pole ? level.top_mean : level.bottom_mean, t.pole_t) : v;
 }
 
 // The two built levels around g and the upper one's weight: pem_blend of
@@ -111,7 +99,7 @@ struct Blend {
 };
 
 Blend blend_for(float glossiness) {
-  uint n = params.counts.z;
+  uint n = params.built_levels;
   float g = clamp(glossiness, 0.0, 1.0);
   float v = (1.0 - g) / (3.0 - 2.0 * g);
   if (v <= level_variance[0]) return Blend(0u, 0u, 0.0);
@@ -149,8 +137,6 @@ vec3 blended_sample(uint light, BlendTaps b) {
 
 // The shadow taps (golden-angle spiral, radii at the Rayleigh quantiles); the outermost
 // sits at kOuterTap.
-const uint kShadowTaps = 12u;
-const uint kFrameRows = 5u + kShadowTaps;
 const float kOuterTap = 2.5231;
 // The widest filter, in shadow-map texels: wider penumbrae are filtered at this width.
 const float kMaxPenumbraTexels = 32.0;
@@ -180,26 +166,24 @@ bool tap_lit(ShadowLookup q, vec2 o, out float blocker) {
 // (PCSS). A region without spread (one texel) casts a hard shadow, filtered 2x2.
 // n: the triangle's normal; shading: the shading normal, whose cosine weights the taps.
 float visibility(uint light, vec3 p, vec3 n, vec3 shading) {
-  uint frame_row = kShadowTaps + light * kFrameRows;
-  vec4 r = shadow_frame[frame_row], u = shadow_frame[frame_row + 1u];
-  vec4 f = shadow_frame[frame_row + 2u], o = shadow_frame[frame_row + 3u];
-  float spread = shadow_frame[frame_row + 4u].x;  // radians, RMS over both axes
+  LightFrame lf = light_frames[light];
+  vec3 r = lf.right, u = lf.up, f = lf.forward;
   ShadowLookup q;
-  q.size = int(params.counts.y);
-  q.base = (light - params.batch.x) * params.counts.y * params.counts.y;
-  vec2 texel = 2.0 / (vec2(r.w, u.w) * float(q.size));  // world size of a texel
+  q.size = int(params.shadow_map_size);
+  q.base = (light - params.first_light) * params.shadow_map_size * params.shadow_map_size;
+  vec2 texel = 2.0 / (vec2(lf.inv_half_width, lf.inv_half_height) * float(q.size));  // world size of a texel
   // One texel off the surface along its own normal clears the creases between triangles,
   // where the tangent plane of one facet cuts through its neighbour.
-  vec3 d = p + n * max(texel.x, texel.y) - o.xyz;
-  q.s = (vec2(dot(d, r.xyz) * r.w, dot(d, u.xyz) * u.w) * 0.5 + 0.5) * float(q.size) - 0.5;
-  q.z = dot(d, f.xyz);
-  q.range = 1.0 / f.w;
-  float nf = dot(n, f.xyz);
+  vec3 d = p + n * max(texel.x, texel.y) - lf.origin;
+  q.s = (vec2(dot(d, r) * lf.inv_half_width, dot(d, u) * lf.inv_half_height) * 0.5 + 0.5) * float(q.size) - 0.5;
+  q.z = dot(d, f);
+  q.range = 1.0 / lf.inv_depth_range;
+  float nf = dot(n, f);
   nf = abs(nf) < 0.05 ? (nf < 0.0 ? -0.05 : 0.05) : nf;
-  q.slope = -vec2(dot(n, r.xyz), dot(n, u.xyz)) / nf * texel;
+  q.slope = -vec2(dot(n, r), dot(n, u)) / nf * texel;
   q.bias = 1e-5 * q.range + 0.1 * max(texel.x, texel.y) + 0.05 * (abs(q.slope.x) + abs(q.slope.y));
   float blocker;
-  float sigma = spread * 0.70710678;  // per axis
+  float sigma = lf.spread * 0.70710678;  // per axis
   if (sigma == 0.0) {
     vec2 base = floor(q.s);
     vec2 w = q.s - base;
@@ -216,7 +200,7 @@ float visibility(uint light, vec3 p, vec3 n, vec3 shading) {
   float search = min(tan(min(kOuterTap * sigma, 1.4)) * q.z / world_texel, kMaxPenumbraTexels);
   float sum = 0.0, count = 0.0;
   for (uint i = 0u; i < kShadowTaps; ++i)
-    if (!tap_lit(q, shadow_frame[i].xy * (search / kOuterTap), blocker)) {
+    if (!tap_lit(q, shadow_taps[i].search * (search / kOuterTap), blocker)) {
       sum += blocker;
       count += 1.0;
     }
@@ -228,32 +212,32 @@ float visibility(uint light, vec3 p, vec3 n, vec3 shading) {
   // that PEM_i's own cosine weighting asks for.
   float lit = 0.0, total = 0.0;
   for (uint i = 0u; i < kShadowTaps; ++i) {
-    float w = max(dot(shading, shadow_frame[frame_row + 5u + i].xyz), 0.0);
+    float w = max(dot(shading, lf.tap_directions[i].xyz), 0.0);
     total += w;
-    lit += tap_lit(q, shadow_frame[i].zw * width, blocker) ? w : 0.0;
+    lit += tap_lit(q, shadow_taps[i].pcf * width, blocker) ? w : 0.0;
   }
   return total > 0.0 ? lit / total : 0.0;
 }
 
 // VIS_i from the traced buffer where the dispatch has one, else from the light's map.
 float light_visibility(uint light, uint pixel, vec3 p, vec3 n, vec3 shading) {
-  if (params.batch.w == 1u) return traced_visibility[pixel * params.counts.x + light];
+  if (params.traced == 1u) return traced_visibility[pixel * params.light_count + light];
   return visibility(light, p, n, shading);
 }
 
-vec2 lookup_uv(vec3 world_dir) { return direction_to_uv(world_to_probe(world_dir, params.shading.zw)); }
+vec2 lookup_uv(vec3 world_dir) { return direction_to_uv(world_to_probe(world_dir, params.rotation)); }
 
 void main() {
   uvec2 pixel = gl_GlobalInvocationID.xy;
-  if (pixel.x >= params.size.x || pixel.y >= params.size.y) return;
-  uint i = pixel.y * params.size.x + pixel.x;
+  if (pixel.x >= params.frame_size.x || pixel.y >= params.frame_size.y) return;
+  uint i = pixel.y * params.frame_size.x + pixel.x;
   vec4 p = position[i];
-  bool adding = params.batch.z == 1u;
-  if (adding && (p.w == 0.0 || surface[i].z != 0.0 || (params.counts.w == 1u && params.shading.x >= 1.0))) return;
+  bool adding = params.adding == 1u;
+  if (adding && (p.w == 0.0 || surface[i].z != 0.0 || (params.mode == 1u && params.glossiness >= 1.0))) return;
   if (p.w == 0.0) {
-    vec3 bg = params.background.w == 2.0 ? params.background.rgb : vec3(0.0);
-    if (params.background.w == 0.0)
-      bg = probe_lookup(camera_ray(pixel, params.size.xy, params.right, params.up, cross(params.up.xyz, params.right.xyz)));
+    vec3 bg = params.background_mode == 2u ? params.background : vec3(0.0);
+    if (params.background_mode == 0u)
+      bg = probe_lookup(camera_ray(pixel, params.frame_size, params.right, params.up, cross(params.up.xyz, params.right.xyz)));
     frame[i] = vec4(bg, 0.0);
     return;
   }
@@ -262,10 +246,10 @@ void main() {
   vec3 view = normalize(params.eye.xyz - p.xyz);
   vec3 r = reflect(-view, n);
   vec3 base = albedo[i].rgb;
-  uint first = params.batch.x, end = params.batch.x + params.batch.y;
+  uint first = params.first_light, end = params.first_light + params.batch_lights;
 
-  if (params.counts.w == 1u) {
-    float g = params.shading.x;
+  if (params.mode == 1u) {
+    float g = params.glossiness;
     if (g >= 1.0) {
       frame[i] = vec4(base * probe_lookup(r), 1.0);
       return;

@@ -1,0 +1,24 @@
+// What the shadow filter reads per frame and per light; renderer/frame/light_frame.hpp
+// mirrors it.
+const uint kShadowTaps = 12u;
+
+// A tap of a 2D Gaussian of unit variance per axis: the blocker search's and the
+// percentage-closer filter's (the search's turned by 1.3 rad).
+struct ShadowTap {
+  vec2 search;
+  vec2 pcf;
+};
+
+// A light's shadow map frame (axes, scaled by the box's inverse extents), the spread of
+// its region, and the direction each filter tap stands for (xyz).
+struct LightFrame {
+  vec3 right;
+  float inv_half_width;
+  vec3 up;
+  float inv_half_height;
+  vec3 forward;
+  float inv_depth_range;
+  vec3 origin;
+  float spread;  // radians, RMS over both axes
+  vec4 tap_directions[kShadowTaps];
+};
