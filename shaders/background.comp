@@ -9,24 +9,17 @@ layout(local_size_x = 8, local_size_y = 8) in;
 #define PROBE_BINDING 0
 #include "probe_buffers.glsl"
 layout(std430, binding = 4) writeonly buffer Frame { vec4 frame[]; };
-layout(push_constant) uniform Params {
-  vec4 right;    // xyz: camera right, w: tan(yfov/2) * aspect
-  vec4 up;       // xyz: camera up, w: tan(yfov/2)
-  vec4 forward;  // xyz: view direction
-  uvec4 size;    // frame width, height; probe width, height
-  vec4 rotation; // cos R, sin R
-  uvec4 probe;   // floats per probe buffer
-} params;
+#include "background_params.glsl"
 
-vec3 texel(uint x, uint y) { return probe_rgb(x, y, params.size.z, params.probe.x); }
+vec3 texel(uint x, uint y) { return probe_rgb(x, y, params.probe_size.x, params.floats_per_probe_buffer); }
 
 void main() {
   uvec2 pixel = gl_GlobalInvocationID.xy;
-  if (pixel.x >= params.size.x || pixel.y >= params.size.y) return;
-  vec3 dir = camera_ray(pixel, params.size.xy, params.right, params.up, params.forward.xyz);
-  vec2 uv = direction_to_uv(world_to_probe(dir, params.rotation.xy));
-  Bilinear b = bilinear_taps(uv, params.size.z, params.size.w);
+  if (pixel.x >= params.frame_size.x || pixel.y >= params.frame_size.y) return;
+  vec3 dir = camera_ray(pixel, params.frame_size, params.right, params.up, params.forward);
+  vec2 uv = direction_to_uv(world_to_probe(dir, params.rotation));
+  Bilinear b = bilinear_taps(uv, params.probe_size.x, params.probe_size.y);
   vec3 top = mix(texel(b.x.x, b.y.x), texel(b.x.y, b.y.x), b.t.x);
   vec3 bottom = mix(texel(b.x.x, b.y.y), texel(b.x.y, b.y.y), b.t.x);
-  frame[pixel.y * params.size.x + pixel.x] = vec4(mix(top, bottom, b.t.y), 0.0);
+  frame[pixel.y * params.frame_size.x + pixel.x] = vec4(mix(top, bottom, b.t.y), 0.0);
 }

@@ -18,13 +18,7 @@ layout(std430, binding = 2) readonly buffer Texels { uint texels[]; };
 #include "material_data.glsl"
 layout(std430, binding = 0) readonly buffer Materials { MaterialData materials[]; };
 
-layout(push_constant) uniform Params {
-  vec4 eye;
-  vec4 right;
-  vec4 up;
-  vec4 forward;
-  uvec4 material;  // x: material index, y: 1 = the metallic-roughness model
-} params;
+#include "gbuffer_params.glsl"
 
 layout(location = 0) out vec4 out_position;  // xyz world position, w coverage (1)
 layout(location = 1) out vec4 out_normal;    // xyz shading normal, w material index
@@ -48,8 +42,8 @@ vec3 mapped_normal(MaterialData m, vec3 n) {
 }
 
 void main() {
-  MaterialData m = materials[params.material.x];
-  bool model = params.material.y != 0u;
+  MaterialData m = materials[params.material];
+  bool model = params.metallic_roughness != 0u;
   vec4 albedo = m.base_color * in_color * sample_slot(m.slots[kSlotBaseColor], in_uv0, in_uv1);
   if (model && is_cut_out(m, albedo.a)) discard;
   vec3 n = in_normal;
@@ -64,7 +58,7 @@ void main() {
   face = face_len > 0.0 ? face / face_len : n;
   out_face = vec4(dot(face, n) < 0.0 ? -face : face, 0.0);
   out_position = vec4(in_position, 1.0);
-  out_normal = vec4(n, float(params.material.x));
+  out_normal = vec4(n, float(params.material));
   out_albedo = albedo;
   out_surface = vec4(0.0, 1.0, 0.0, 0.0);
   out_emission = vec4(0.0);

@@ -1,4 +1,5 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 // The G-buffer pass: the conventions' pinhole camera as a reversed, infinite-far
 // projection (depth = near / view distance), so pixel centres sample the same rays as
 // frame/camera.cpp and depth precision holds at every scene scale.
@@ -9,13 +10,7 @@ layout(location = 3) in vec2 in_uv0;
 layout(location = 4) in vec2 in_uv1;
 layout(location = 5) in vec4 in_tangent;
 
-layout(push_constant) uniform Params {
-  vec4 eye;      // xyz: camera position
-  vec4 right;    // xyz: camera right, w: 1 / tan_half_x
-  vec4 up;       // xyz: camera up, w: 1 / tan_half_y
-  vec4 forward;  // xyz: view direction, w: near distance
-  uvec4 material;
-} params;
+#include "gbuffer_params.glsl"
 
 layout(location = 0) out vec3 out_position;
 layout(location = 1) out vec3 out_normal;
@@ -25,9 +20,9 @@ layout(location = 4) out vec2 out_uv1;
 layout(location = 5) out vec4 out_tangent;
 
 void main() {
-  vec3 d = in_position - params.eye.xyz;
-  gl_Position = vec4(dot(d, params.right.xyz) * params.right.w, -dot(d, params.up.xyz) * params.up.w,
-                     params.forward.w, dot(d, params.forward.xyz));
+  vec3 d = in_position - params.eye;
+  gl_Position = vec4(dot(d, params.right) * params.inv_tan_half_x, -dot(d, params.up) * params.inv_tan_half_y,
+                     params.near_distance, dot(d, params.forward));
   out_position = in_position;
   out_normal = in_normal;
   out_color = in_color;

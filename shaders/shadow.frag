@@ -15,8 +15,8 @@ layout(std430, binding = 0) readonly buffer Materials { MaterialData materials[]
 #include "shadow_frame.glsl"
 
 void main() {
-  if (params.material.y == 0u) return;
-  MaterialData m = materials[params.material.x];
+  if (params.metallic_roughness == 0u) return;
+  MaterialData m = materials[params.material];
   if (m.params.w == 0.0) return;
   float alpha = m.base_color.a * in_color.a * sample_slot(m.slots[kSlotBaseColor], in_uv0, in_uv1).a;
   if (is_cut_out(m, alpha)) discard;

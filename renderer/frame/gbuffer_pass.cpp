@@ -6,20 +6,12 @@
 
 #include <glm/geometric.hpp>
 
-#include "gpu/push_constants.hpp"
+#include "frame/gbuffer_params.hpp"
 #include "shaders/gbuffer.frag.h"
 #include "shaders/gbuffer.vert.h"
 
 namespace pem {
 namespace {
-
-struct GBufferParams {
-  float eye[4];
-  float right[4];
-  float up[4];
-  float forward[4];
-  uint32_t material[4];
-};
 
 // The near plane sits a small fraction of the way to the scene's far side: with reversed
 // depth this costs no precision, and geometry closer than it is clipped.
@@ -53,15 +45,18 @@ Expected<GBuffer> GBufferPass::render(const GpuMesh& mesh, const CameraBasis& ca
   PEM_TRY(targets, pipeline_.make_targets(camera.width, camera.height));
   g.targets = std::move(targets);
   GBufferParams base{};
-  gpu::store_vec4(base.eye, camera.position, 1.0);
-  gpu::store_vec4(base.right, camera.right, 1.0 / camera.tan_half_x);
-  gpu::store_vec4(base.up, camera.up, 1.0 / camera.tan_half_y);
-  gpu::store_vec4(base.forward, camera.forward, near_distance(mesh.bounds, camera.position));
+  base.eye = glm::vec3(camera.position);
+  base.right = glm::vec3(camera.right);
+  base.inv_tan_half_x = float(1.0 / camera.tan_half_x);
+  base.up = glm::vec3(camera.up);
+  base.inv_tan_half_y = float(1.0 / camera.tan_half_y);
+  base.forward = glm::vec3(camera.forward);
+  base.near_distance = float(near_distance(mesh.bounds, camera.position));
   std::vector<GBufferParams> params(mesh.primitives.size(), base);
   std::vector<gpu::DrawRange> draws;
   for (size_t i = 0; i < mesh.primitives.size(); ++i) {
-    params[i].material[0] = mesh.primitives[i].material;
-    params[i].material[1] = inputs == SurfaceInputs::MetallicRoughness ? 1u : 0u;
+    params[i].material = mesh.primitives[i].material;
+    params[i].metallic_roughness = inputs == SurfaceInputs::MetallicRoughness ? 1u : 0u;
     draws.push_back({mesh.primitives[i].first_index, mesh.primitives[i].index_count,
                      gpu::push_bytes(params[i])});
   }

@@ -6,7 +6,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "gpu/push_constants.hpp"
+#include "frame/shadow_params.hpp"
 #include "gpu/raster_pipeline.hpp"
 #include "shaders/shadow.frag.h"
 #include "shaders/shadow_depth.vert.h"
@@ -14,14 +14,6 @@
 
 namespace pem {
 namespace {
-
-struct ShadowParams {
-  float right[4];
-  float up[4];
-  float forward[4];
-  float origin[4];
-  uint32_t material[4];
-};
 
 // Enough work per submission to keep the device busy between the host's waits, little
 // enough that one submission stays well inside a driver's timeout on a software rasteriser.
@@ -118,14 +110,17 @@ Expected<ShadowMaps> render_shadow_maps(gpu::Context& ctx, const GpuMesh& mesh,
     const ShadowFrame f = fit_shadow_frame(mesh.bounds, toward_light[i]);
     maps.frames.push_back(f);
     ShadowParams params{};
-    gpu::store_vec4(params.right, f.right, 1.0 / f.half_width);
-    gpu::store_vec4(params.up, f.up, 1.0 / f.half_height);
-    gpu::store_vec4(params.forward, f.forward, 1.0 / f.depth_range);
-    gpu::store_vec4(params.origin, f.origin, 1.0);
+    params.right = glm::vec3(f.right);
+    params.inv_half_width = float(1.0 / f.half_width);
+    params.up = glm::vec3(f.up);
+    params.inv_half_height = float(1.0 / f.half_height);
+    params.forward = glm::vec3(f.forward);
+    params.inv_depth_range = float(1.0 / f.depth_range);
+    params.origin = glm::vec3(f.origin);
     per_draw[i].assign(mesh.primitives.size(), params);
     for (size_t d = 0; d < mesh.primitives.size(); ++d) {
-      per_draw[i][d].material[0] = mesh.primitives[d].material;
-      per_draw[i][d].material[1] = inputs == SurfaceInputs::MetallicRoughness ? 1u : 0u;
+      per_draw[i][d].material = mesh.primitives[d].material;
+      per_draw[i][d].metallic_roughness = inputs == SurfaceInputs::MetallicRoughness ? 1u : 0u;
       draws[i].push_back(
           {mesh.primitives[d].first_index, mesh.primitives[d].index_count, gpu::push_bytes(per_draw[i][d])});
     }
