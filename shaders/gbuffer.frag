@@ -12,7 +12,8 @@ layout(location = 3) in vec2 in_uv0;
 layout(location = 4) in vec2 in_uv1;
 layout(location = 5) in vec4 in_tangent;
 
-layout(std430, binding = 1) readonly buffer Textures { uvec4 textures[]; };
+#include "texture_entry.glsl"
+layout(std430, binding = 1) readonly buffer Textures { TextureEntry textures[]; };
 layout(std430, binding = 2) readonly buffer Texels { uint texels[]; };
 #include "texture_sampling.glsl"
 #include "material_data.glsl"
@@ -30,13 +31,13 @@ layout(location = 5) out vec4 out_face;      // xyz the triangle's own normal, v
 // The tangent-space normal map on the interpolated frame; n unchanged where the
 // primitive has no tangents or the frame degenerates.
 vec3 mapped_normal(MaterialData m, vec3 n) {
-  if (m.slots[kSlotNormal].ref.x < 0) return n;
+  if (m.slots[kSlotNormal].texture < 0) return n;
   vec3 t = in_tangent.xyz - n * dot(n, in_tangent.xyz);
   if (dot(t, t) < 1e-12) return n;
   t = normalize(t);
   vec3 b = cross(n, t) * (in_tangent.w < 0.0 ? -1.0 : 1.0);
   vec3 c = sample_slot(m.slots[kSlotNormal], in_uv0, in_uv1).xyz * 2.0 - 1.0;
-  c.xy *= m.emissive.w;
+  c.xy *= m.normal_scale;
   vec3 mapped = t * c.x + b * c.y + n * c.z;
   return dot(mapped, mapped) > 0.0 ? normalize(mapped) : n;
 }
@@ -64,7 +65,7 @@ void main() {
   out_emission = vec4(0.0);
   if (model) {
     vec4 mr = sample_slot(m.slots[kSlotMetallicRoughness], in_uv0, in_uv1);
-    out_surface = vec4(clamp(m.params.x * mr.b, 0.0, 1.0), clamp(m.params.y * mr.g, 0.0, 1.0), float(m.flags.x), 0.0);
-    out_emission = vec4(m.emissive.rgb * sample_slot(m.slots[kSlotEmissive], in_uv0, in_uv1).rgb, 0.0);
+    out_surface = vec4(clamp(m.metallic * mr.b, 0.0, 1.0), clamp(m.roughness * mr.g, 0.0, 1.0), float(m.unlit), 0.0);
+    out_emission = vec4(m.emissive * sample_slot(m.slots[kSlotEmissive], in_uv0, in_uv1).rgb, 0.0);
   }
 }

@@ -1,16 +1,22 @@
-// Per-material constants of frame/gpu_mesh.cpp (std430) and their texture lookups.
+// Per-material constants (std430; renderer/frame/material_data.hpp mirrors them) and their
+// texture lookups.
 // Needs, before inclusion, shaders/texture_sampling.glsl (and the buffers it reads).
 struct TextureSlot {
-  ivec4 ref;  // x: texture index (-1 none), y: texcoord set
-  vec4 uv_row0;  // KHR_texture_transform, first two rows of the 3x3 matrix
-  vec4 uv_row1;
+  int texture;    // index into the texture table, -1 none
+  uint texcoord;  // TEXCOORD_0 or _1
+  vec3 uv_row0;   // KHR_texture_transform, first two rows of the 3x3 matrix
+  vec3 uv_row1;
 };
 
 struct MaterialData {
   vec4 base_color;
-  vec4 params;    // metallic, roughness, alpha cutoff, alpha mode (0 opaque, 1 mask, 2 blend)
-  vec4 emissive;  // rgb, w: normal-map scale
-  uvec4 flags;    // x: unlit
+  float metallic;
+  float roughness;
+  float alpha_cutoff;
+  uint alpha_mode;  // 0 opaque, 1 mask, 2 blend
+  vec3 emissive;
+  float normal_scale;
+  uint unlit;
   TextureSlot slots[4];  // base colour, metallic-roughness, normal, emissive
 };
 
@@ -20,15 +26,15 @@ const uint kSlotNormal = 2u;
 const uint kSlotEmissive = 3u;
 
 vec4 sample_slot(TextureSlot s, vec2 uv0, vec2 uv1) {
-  if (s.ref.x < 0) return vec4(1.0);
-  vec3 uv = vec3(s.ref.y == 1 ? uv1 : uv0, 1.0);
-  return sample_texture(uint(s.ref.x), vec2(dot(s.uv_row0.xyz, uv), dot(s.uv_row1.xyz, uv)));
+  if (s.texture < 0) return vec4(1.0);
+  vec3 uv = vec3(s.texcoord == 1u ? uv1 : uv0, 1.0);
+  return sample_texture(uint(s.texture), vec2(dot(s.uv_row0, uv), dot(s.uv_row1, uv)));
 }
 
 // MASK cuts below its cutoff. BLEND has no order-independent answer in a G-buffer; it is
 // cut at alpha 0.5, so a mostly transparent surface vanishes and a mostly opaque one stays.
 bool is_cut_out(MaterialData m, float alpha) {
-  if (m.params.w == 1.0) return alpha < m.params.z;
-  if (m.params.w == 2.0) return alpha < 0.5;
+  if (m.alpha_mode == 1u) return alpha < m.alpha_cutoff;
+  if (m.alpha_mode == 2u) return alpha < 0.5;
   return false;
 }

@@ -6,7 +6,8 @@ layout(location = 0) in vec4 in_color;
 layout(location = 1) in vec2 in_uv0;
 layout(location = 2) in vec2 in_uv1;
 
-layout(std430, binding = 1) readonly buffer Textures { uvec4 textures[]; };
+#include "texture_entry.glsl"
+layout(std430, binding = 1) readonly buffer Textures { TextureEntry textures[]; };
 layout(std430, binding = 2) readonly buffer Texels { uint texels[]; };
 #include "texture_sampling.glsl"
 #include "material_data.glsl"
@@ -17,7 +18,7 @@ layout(std430, binding = 0) readonly buffer Materials { MaterialData materials[]
 void main() {
   if (params.metallic_roughness == 0u) return;
   MaterialData m = materials[params.material];
-  if (m.params.w == 0.0) return;
+  if (m.alpha_mode == 0u) return;
   float alpha = m.base_color.a * in_color.a * sample_slot(m.slots[kSlotBaseColor], in_uv0, in_uv1).a;
   if (is_cut_out(m, alpha)) discard;
 }

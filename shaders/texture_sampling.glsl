@@ -3,8 +3,8 @@
 // mipmaps, the glTF wrap modes, and sRGB decoded per texel before filtering, as a
 // hardware sRGB format would. glTF UV (0, 0) is the image's top-left corner, row 0.
 //
-// Needs, before inclusion: buffers `texels` (uint[]) and `textures` (uvec4[]: texel
-// offset, width, height, flags). Flags: bit 0 sRGB, bit 1 nearest, bits 2-3 wrap s,
+// Needs, before inclusion: buffers `texels` (uint[]) and `textures` (TextureEntry[] of
+// shaders/texture_entry.glsl). Flags: bit 0 sRGB, bit 1 nearest, bits 2-3 wrap s,
 // bits 4-5 wrap t (0 repeat, 1 clamp, 2 mirrored repeat).
 
 float srgb_to_linear(float c) {
@@ -21,20 +21,20 @@ int wrap_texel(int i, int n, uint mode) {
   return ((i % n) + n) % n;
 }
 
-vec4 fetch_texel(uvec4 t, int x, int y) {
-  uint flags = t.w;
-  int w = int(t.y), h = int(t.z);
+vec4 fetch_texel(TextureEntry t, int x, int y) {
+  uint flags = t.flags;
+  int w = int(t.width), h = int(t.height);
   x = wrap_texel(x, w, (flags >> 2) & 3u);
   y = wrap_texel(y, h, (flags >> 4) & 3u);
-  vec4 c = unpackUnorm4x8(texels[t.x + uint(y * w + x)]);
+  vec4 c = unpackUnorm4x8(texels[t.texel_offset + uint(y * w + x)]);
   if ((flags & 1u) != 0u) c.rgb = vec3(srgb_to_linear(c.r), srgb_to_linear(c.g), srgb_to_linear(c.b));
   return c;
 }
 
 vec4 sample_texture(uint index, vec2 uv) {
-  uvec4 t = textures[index];
-  vec2 f = uv * vec2(float(t.y), float(t.z)) - 0.5;
-  if ((t.w & 2u) != 0u) return fetch_texel(t, int(floor(f.x + 0.5)), int(floor(f.y + 0.5)));
+  TextureEntry t = textures[index];
+  vec2 f = uv * vec2(float(t.width), float(t.height)) - 0.5;
+  if ((t.flags & 2u) != 0u) return fetch_texel(t, int(floor(f.x + 0.5)), int(floor(f.y + 0.5)));
   vec2 f0 = floor(f);
   vec2 w = f - f0;
   int x = int(f0.x), y = int(f0.y);

@@ -5,6 +5,8 @@
 #include <glm/mat3x3.hpp>
 #include <glm/vec4.hpp>
 
+#include "frame/material_data.hpp"
+
 namespace pem {
 namespace {
 
@@ -13,36 +15,26 @@ Expected<gpu::Buffer> upload(gpu::Context& ctx, const std::vector<T>& values, Vk
   return gpu::upload_buffer(ctx, std::span<const T>(values), usage);
 }
 
-// Mirrors TextureSlot and MaterialData in shaders/material_data.glsl (std430).
-struct TextureSlot {
-  glm::ivec4 ref;  // texture index (-1 none), texcoord set
-  glm::vec4 uv_row0;
-  glm::vec4 uv_row1;
-};
-
-struct MaterialData {
-  glm::vec4 base_color;
-  glm::vec4 params;    // metallic, roughness, alpha cutoff, alpha mode
-  glm::vec4 emissive;  // rgb, w: normal scale
-  glm::uvec4 flags;    // x: unlit
-  TextureSlot slots[4];  // base colour, metallic-roughness, normal, emissive
-};
-
 TextureSlot texture_slot(const TextureRef& ref) {
-  TextureSlot s;
-  s.ref = {ref.texture, int32_t(ref.texcoord), 0, 0};
+  TextureSlot s{};
+  s.texture = ref.texture;
+  s.texcoord = ref.texcoord;
   const glm::mat3& t = ref.uv_transform;  // column-major: t[column][row]
-  s.uv_row0 = {t[0][0], t[1][0], t[2][0], 0.0f};
-  s.uv_row1 = {t[0][1], t[1][1], t[2][1], 0.0f};
+  s.uv_row0 = {t[0][0], t[1][0], t[2][0]};
+  s.uv_row1 = {t[0][1], t[1][1], t[2][1]};
   return s;
 }
 
 MaterialData material_data(const Material& m) {
-  MaterialData d;
+  MaterialData d{};
   d.base_color = m.base_color_factor;
-  d.params = {m.metallic_factor, m.roughness_factor, m.alpha_cutoff, float(int(m.alpha_mode))};
-  d.emissive = {m.emissive_factor, m.normal_scale};
-  d.flags = {m.unlit ? 1u : 0u, 0u, 0u, 0u};
+  d.metallic = m.metallic_factor;
+  d.roughness = m.roughness_factor;
+  d.alpha_cutoff = m.alpha_cutoff;
+  d.alpha_mode = uint32_t(m.alpha_mode);
+  d.emissive = m.emissive_factor;
+  d.normal_scale = m.normal_scale;
+  d.unlit = m.unlit ? 1u : 0u;
   d.slots[0] = texture_slot(m.base_color_texture);
   d.slots[1] = texture_slot(m.metallic_roughness_texture);
   d.slots[2] = texture_slot(m.normal_texture);
@@ -86,16 +78,16 @@ Expected<GpuMesh> upload_mesh(gpu::Context& ctx, const Scene& scene) {
     mesh.alpha_modes.push_back(m.alpha_mode);
   }
   PEM_TRY(material_buffer, upload(ctx, materials, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT));
-  std::vector<glm::uvec4> table;
+  std::vector<TextureEntry> table;
   std::vector<uint32_t> texels;
   for (const Texture& t : scene.textures) {
-    table.emplace_back(uint32_t(texels.size()), t.width, t.height, sampling_flags(t));
+    table.push_back({uint32_t(texels.size()), t.width, t.height, sampling_flags(t)});
     for (size_t i = 0; i + 3 < t.rgba8.size(); i += 4)
       texels.push_back(uint32_t(t.rgba8[i]) | uint32_t(t.rgba8[i + 1]) << 8 | uint32_t(t.rgba8[i + 2]) << 16 |
                        uint32_t(t.rgba8[i + 3]) << 24);
   }
   // Vulkan buffers cannot be empty: a scene without textures binds one unused entry.
-  if (table.empty()) table.emplace_back(0u, 1u, 1u, 0u);
+  if (table.empty()) table.push_back({0u, 1u, 1u, 0u});
   if (texels.empty()) texels.push_back(0xffffffffu);
   PEM_TRY(table_buffer, upload(ctx, table, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT));
   PEM_TRY(texel_buffer, upload(ctx, texels, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT));
