@@ -1,15 +1,5 @@
 // Shared by the PEM build kernels (renderer/pem/pem_build.cpp).
-//
-// A job is one stack's share of a dispatch: an output footprint (x0 < level width; columns
-// wrap) stored row-major at out_offset (floats, RGB), an input (a sparse footprint stored the
-// same way, or a source rectangle with a row stride), and the first workgroup it owns.
-// Workgroups of 64 invocations, one output texel each; group_job[g] names the job of group g.
-// in_band_rows: the exact kernel walks the source in bands of this many rows, one dispatch each.
-struct PemJob {
-  uint out_offset, out_x0, out_y0, out_w, out_h;
-  uint in_offset, in_x0, in_y0, in_w, in_h;
-  uint in_stride, group_start, in_band_rows;
-};
+#include "pem_params.glsl"
 
 uint pem_wrap(int x, uint width) {
   int w = int(width);

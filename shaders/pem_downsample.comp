@@ -9,9 +9,7 @@ layout(std430, binding = 0) readonly buffer In { float inv[]; };
 layout(std430, binding = 1) writeonly buffer Out { float outv[]; };
 layout(std430, binding = 2) readonly buffer Jobs { PemJob jobs[]; };
 layout(std430, binding = 3) readonly buffer GroupJob { uint group_job[]; };
-layout(push_constant) uniform Params {
-  uint in_w, in_h, group_base;
-} p;
+layout(push_constant) uniform Push { PemDownsampleParams p; };
 
 PemJob job;
 

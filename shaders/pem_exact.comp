@@ -23,15 +23,9 @@ layout(std430, binding = 6) readonly buffer GroupJob { uint group_job[]; };
 layout(std430, binding = 7) readonly buffer SrcTab { float tab[]; };
 // Z of each output row.
 layout(std430, binding = 8) readonly buffer Norms { float norms[]; };
-// Lambert passes (s = 1), per job: the region's bounding cap (xyz: centre, w: the least r.centre
-// at which the whole region lies within the reach), its moments sum L_c omega q for c = r, g, b,
-// and its energy sum L omega (rgb).
-layout(std430, binding = 9) readonly buffer Moments { vec4 moments[]; };
-layout(push_constant) uniform Params {
-  uint src_w, src_h, floats_per_buffer, out_w, out_h, group_base;
-  float exponent, epsilon, cos_reach, reach;
-  uint band, closed_form;
-} p;
+// Lambert passes (s = 1), per job.
+layout(std430, binding = 9) readonly buffer Moments { PemLambertMoments moments[]; };
+layout(push_constant) uniform Push { PemExactParams p; };
 
 // log(1 - x) for x in [0, 1), accurate for small x.
 float log1m(float x) {
@@ -85,12 +79,11 @@ void main() {
   // Where every texel of the region is within the reach, s = 1 makes the sum linear in r:
   // sum L omega (r.q - eps) = r.M - eps E, so no walk is needed (the first band writes it).
   if (p.closed_form != 0u) {
-    vec4 cap = moments[job_index * 5u];
-    if (dot(r, cap.xyz) >= cap.w) {
+    PemLambertMoments lm = moments[job_index];
+    if (dot(r, lm.cap_centre) >= lm.cap_min_dot) {
       if (p.band == 0u) {
-        vec3 m = vec3(dot(r, moments[job_index * 5u + 1u].xyz), dot(r, moments[job_index * 5u + 2u].xyz),
-                      dot(r, moments[job_index * 5u + 3u].xyz));
-        store(job.out_offset + idx * 3u, (m - p.epsilon * moments[job_index * 5u + 4u].rgb) / norms[oy]);
+        vec3 m = vec3(dot(r, lm.moment_r), dot(r, lm.moment_g), dot(r, lm.moment_b));
+        store(job.out_offset + idx * 3u, (m - p.epsilon * lm.energy) / norms[oy]);
       }
       return;
     }

@@ -13,12 +13,7 @@ layout(std430, binding = 2) readonly buffer Jobs { PemJob jobs[]; };
 layout(std430, binding = 3) readonly buffer GroupJob { uint group_job[]; };
 layout(std430, binding = 4) readonly buffer ITab { int itab[]; };
 layout(std430, binding = 5) readonly buffer FTab { float ftab[]; };
-layout(push_constant) uniform Params {
-  uint width, height;
-  uint row_base, shift_base, offset_base;  // in itab
-  uint frac_base, pre_base, post_base;     // in ftab
-  uint group_base;
-} p;
+layout(push_constant) uniform Push { PemFilterParams p; };
 
 const float kBinomial[5] = float[5](1.0 / 16.0, 4.0 / 16.0, 6.0 / 16.0, 4.0 / 16.0, 1.0 / 16.0);
 

@@ -12,9 +12,7 @@ layout(local_size_x = 64) in;
 layout(std430, binding = 4) writeonly buffer Out { float outv[]; };
 layout(std430, binding = 5) readonly buffer Jobs { PemJob jobs[]; };
 layout(std430, binding = 6) readonly buffer GroupJob { uint group_job[]; };
-layout(push_constant) uniform Params {
-  uint probe_w, probe_h, floats_per_buffer, factor, base_w, group_base;
-} p;
+layout(push_constant) uniform Push { PemLevel0Params p; };
 
 void main() {
   uint group = p.group_base + gl_WorkGroupID.x;

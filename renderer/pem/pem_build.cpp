@@ -12,11 +12,12 @@
 #include <string>
 
 #include <glm/geometric.hpp>
-#include <glm/vec4.hpp>
+#include <glm/vec3.hpp>
 
 #include "gpu/buffer.hpp"
 #include "gpu/compute_kernel.hpp"
 #include "gpu/probe_buffers.hpp"
+#include "pem/pem_params.hpp"
 #include "probe/equirect.hpp"
 #include "shaders/pem_downsample.comp.h"
 #include "shaders/pem_exact.comp.h"
@@ -43,32 +44,6 @@ constexpr uint32_t kMaxBindings = 10;
 // A source held in one buffer: every float index falls in the first.
 constexpr uint32_t kOneBuffer = 0xFFFFFFFFu;
 
-// Mirrors PemJob of shaders/pem_common.glsl.
-struct Job {
-  uint32_t out_offset, out_x0, out_y0, out_w, out_h;
-  uint32_t in_offset, in_x0, in_y0, in_w, in_h;
-  uint32_t in_stride, group_start, in_band_rows;
-};
-static_assert(sizeof(Job) == 13 * sizeof(uint32_t));
-
-struct Level0Push {
-  uint32_t probe_w, probe_h, floats_per_buffer, factor, base_w, group_base;
-};
-struct DownsamplePush {
-  uint32_t in_w, in_h, group_base;
-};
-struct FilterPush {
-  uint32_t width, height;
-  uint32_t row_base, shift_base, offset_base;
-  uint32_t frac_base, pre_base, post_base;
-  uint32_t group_base;
-};
-struct ExactPush {
-  uint32_t src_w, src_h, floats_per_buffer, out_w, out_h, group_base;
-  float exponent, epsilon, cos_reach, reach;
-  uint32_t band, closed_form;
-};
-
 // A stored footprint: where it lives (in floats) in its buffer.
 struct Placed {
   TexelRect fp;
@@ -86,12 +61,12 @@ uint32_t place(Placed& p, const TexelRect& fp, uint64_t& cursor) {
 
 // One dispatch over all stacks: its jobs, the group -> job table, and the buffers for them.
 struct Pass {
-  std::vector<Job> jobs;
+  std::vector<PemJob> jobs;
   std::vector<uint32_t> group_job;
   std::vector<double> group_cost;  // estimated inner-loop work per group (exact passes)
   gpu::Buffer job_buffer, group_buffer, norm_buffer, moment_buffer;
 
-  void add(Job job, double cost_per_texel = 0.0) {
+  void add(PemJob job, double cost_per_texel = 0.0) {
     job.group_start = uint32_t(group_job.size());
     const uint32_t texels = job.out_w * job.out_h;
     const uint32_t groups = (texels + kGroupSize - 1) / kGroupSize;
@@ -112,9 +87,9 @@ struct Pass {
   }
   Status upload(gpu::Context& ctx) {
     if (jobs.empty()) return ok_status();
-    PEM_TRY(jb, gpu::Buffer::create(ctx, jobs.size() * sizeof(Job)));
+    PEM_TRY(jb, gpu::Buffer::create(ctx, jobs.size() * sizeof(PemJob)));
     PEM_TRY(gb, gpu::Buffer::create(ctx, group_job.size() * sizeof(uint32_t)));
-    PEM_CHECK(jb.upload(std::span<const Job>(jobs)));
+    PEM_CHECK(jb.upload(std::span<const PemJob>(jobs)));
     PEM_CHECK(gb.upload(std::span<const uint32_t>(group_job)));
     job_buffer = std::move(jb);
     group_buffer = std::move(gb);
@@ -122,8 +97,8 @@ struct Pass {
   }
 };
 
-Job make_job(const Placed& out, uint32_t in_offset, const TexelRect& in, uint32_t in_stride) {
-  Job j{};
+PemJob make_job(const Placed& out, uint32_t in_offset, const TexelRect& in, uint32_t in_stride) {
+  PemJob j{};
   j.out_offset = out.offset;
   j.out_x0 = out.fp.x0, j.out_y0 = out.fp.y0, j.out_w = out.fp.width(), j.out_h = out.fp.height();
   j.in_offset = in_offset;
@@ -175,10 +150,10 @@ double exact_cost_per_texel(const TexelRect& src, uint32_t src_w, uint32_t src_h
 
 // A Lambert level's closed form for one source (see pem_exact.comp): where the whole
 // rectangle lies within the lobe's reach of r, sum L omega (r.q - eps) = r.M - eps E. Returns
-// the cap (xyz: centre, w: the least r.centre at which that holds, 2 when never), M per
+// the cap (its centre and the least r.centre at which that holds, 2 when never), M per
 // channel and E. `texel(x, y)`: the source's radiance; directions as the kernel computes them.
 template <class Texel>
-std::array<glm::vec4, 5> lambert_moments(const TexelRect& rect, uint32_t w, uint32_t h, double reach, Texel texel) {
+PemLambertMoments lambert_moments(const TexelRect& rect, uint32_t w, uint32_t h, double reach, Texel texel) {
   const auto direction = [&](uint32_t x, uint32_t y) {
     const double theta = kPi * (y + 0.5) / h, phi = 2.0 * kPi * ((x % w + 0.5) / w - 0.5);
     return glm::dvec3(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
@@ -193,10 +168,12 @@ std::array<glm::vec4, 5> lambert_moments(const TexelRect& rect, uint32_t w, uint
       for (int c = 0; c < 3; ++c) m[c] += radiance[c] * omega * q;
     }
   }
-  std::array<glm::vec4, 5> out{};
-  out[0] = glm::vec4(0.0f, 0.0f, 0.0f, 2.0f);
-  for (int c = 0; c < 3; ++c) out[size_t(c) + 1] = glm::vec4(glm::vec3(m[c]), 0.0f);
-  out[4] = glm::vec4(glm::vec3(e), 0.0f);
+  PemLambertMoments out{};
+  out.cap_min_dot = 2.0f;
+  out.moment_r = glm::vec3(m[0]);
+  out.moment_g = glm::vec3(m[1]);
+  out.moment_b = glm::vec3(m[2]);
+  out.energy = glm::vec3(e);
   const double length = std::sqrt(glm::dot(centre, centre));
   if (!(length > 1e-9 * double(rect.texels()))) return out;
   centre /= length;
@@ -205,7 +182,10 @@ std::array<glm::vec4, 5> lambert_moments(const TexelRect& rect, uint32_t w, uint
     for (uint32_t x = rect.x0; x < rect.x1; ++x) least = std::min(least, glm::dot(centre, direction(x, y)));
   // A margin well above the float rounding of the kernel's directions.
   const double allowed = reach - std::acos(std::clamp(least, -1.0, 1.0)) - 1e-4;
-  if (allowed > 0.0) out[0] = glm::vec4(glm::vec3(centre), float(std::cos(allowed)));
+  if (allowed > 0.0) {
+    out.cap_centre = glm::vec3(centre);
+    out.cap_min_dot = float(std::cos(allowed));
+  }
   return out;
 }
 
@@ -382,10 +362,10 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
                                         device_bytes));
   PEM_TRY(base_tab_buffer, make_buffer(ctx, fast ? source_table(base_w, base_h) : std::vector<float>{}, device_bytes));
 
-  PEM_TRY(level0_kernel, ctx.kernel(pem_level0_comp, 7, sizeof(Level0Push)));
-  PEM_TRY(downsample_kernel, ctx.kernel(pem_downsample_comp, 4, sizeof(DownsamplePush)));
-  PEM_TRY(filter_kernel, ctx.kernel(pem_filter_comp, 6, sizeof(FilterPush)));
-  PEM_TRY(exact_kernel, ctx.kernel(pem_exact_comp, kMaxBindings, sizeof(ExactPush)));
+  PEM_TRY(level0_kernel, ctx.kernel(pem_level0_comp, 7, sizeof(PemLevel0Params)));
+  PEM_TRY(downsample_kernel, ctx.kernel(pem_downsample_comp, 4, sizeof(PemDownsampleParams)));
+  PEM_TRY(filter_kernel, ctx.kernel(pem_filter_comp, 6, sizeof(PemFilterParams)));
+  PEM_TRY(exact_kernel, ctx.kernel(pem_exact_comp, kMaxBindings, sizeof(PemExactParams)));
 
   // Passes, in order, with their dispatches.
   std::deque<Pass> passes;  // stable addresses: dispatches point at their buffers
@@ -397,21 +377,21 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
     Pass& pass = passes.emplace_back();
     for (size_t i = 0; i < n_stacks; ++i) pass.add(make_job(placed[i][0], 0, lights[i].rect, 0));
     PEM_CHECK(pass.upload(ctx));
-    const Level0Push push{probe.width, probe.height, probe_buffers.floats_per_buffer(), factor, base_w, 0};
+    const PemLevel0Params push{probe.width, probe.height, probe_buffers.floats_per_buffer(), factor, base_w, 0};
     const auto probe_bindings = probe_buffers.bindings();
     schedule(make_dispatch(*level0_kernel,
                            {probe_bindings[0], probe_bindings[1], probe_bindings[2], probe_bindings[3], &levels_buffer,
                             &pass.job_buffer, &pass.group_buffer},
-                           push, offsetof(Level0Push, group_base)),
+                           push, offsetof(PemLevel0Params, group_base)),
              pass.group_cost, 0.0, submits, pending, evaluations);
   }
   const auto filter_dispatch = [&](Pass& pass, const gpu::Buffer& in, const gpu::Buffer& out, const PemFastTables& t,
                                    const TableRef& ref) -> Status {
     PEM_CHECK(pass.upload(ctx));
-    const FilterPush push{t.width, t.height, ref.row_base, ref.shift_base, ref.offset_base,
+    const PemFilterParams push{t.width, t.height, ref.row_base, ref.shift_base, ref.offset_base,
                           ref.frac_base, ref.pre_base, ref.post_base, 0};
     schedule(make_dispatch(*filter_kernel, {&in, &out, &pass.job_buffer, &pass.group_buffer, &itab_buffer, &ftab_buffer},
-                           push, offsetof(FilterPush, group_base)),
+                           push, offsetof(PemFilterParams, group_base)),
              pass.group_cost, 0.0, submits, pending, evaluations);
     return ok_status();
   };
@@ -419,7 +399,7 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
   const auto exact_dispatch = [&](Pass& pass, const std::array<const gpu::Buffer*, gpu::kProbeBufferCount>& src,
                                   const gpu::Buffer& tab, uint32_t src_w, uint32_t src_h, uint32_t floats_per_buffer,
                                   const PemLevelSpec& spec, double exponent,
-                                  const std::vector<glm::vec4>& moments) -> Status {
+                                  const std::vector<PemLambertMoments>& moments) -> Status {
     PEM_CHECK(pass.upload(ctx));
     const PemLobe lobe = pem_lobe(exponent);
     std::vector<float> norms;
@@ -430,7 +410,7 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
     pass.moment_buffer = std::move(moment_buffer);
     // One dispatch per band of rows; a group's cost is its job's share for that band.
     for (uint32_t band = 0; band < pass.max_bands(); ++band) {
-      const ExactPush push{src_w, src_h, floats_per_buffer, spec.width, spec.height, 0, float(lobe.exponent),
+      const PemExactParams push{src_w, src_h, floats_per_buffer, spec.width, spec.height, 0, float(lobe.exponent),
                            float(lobe.epsilon), float(lobe.cos_reach), float(lobe.reach), band,
                            moments.empty() ? 0u : 1u};
       std::vector<double> cost(pass.groups());
@@ -441,7 +421,7 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
       schedule(make_dispatch(*exact_kernel,
                              {src[0], src[1], src[2], src[3], &levels_buffer, &pass.job_buffer, &pass.group_buffer,
                               &tab, &pass.norm_buffer, &pass.moment_buffer},
-                             push, offsetof(ExactPush, group_base)),
+                             push, offsetof(PemExactParams, group_base)),
                cost, kExactEvaluationsPerSubmit, submits, pending, evaluations);
     }
     return ok_status();
@@ -469,9 +449,9 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
         for (size_t i = 0; i < n_stacks; ++i)
           pass.add(make_job(down_placed[k][i], in_placed[i].offset, in_placed[i].fp, 0));
         PEM_CHECK(pass.upload(ctx));
-        const DownsamplePush push{above.width, above.height, 0};
+        const PemDownsampleParams push{above.width, above.height, 0};
         schedule(make_dispatch(*downsample_kernel, {in_buffer, &down_buffer, &pass.job_buffer, &pass.group_buffer}, push,
-                               offsetof(DownsamplePush, group_base)),
+                               offsetof(PemDownsampleParams, group_base)),
                  pass.group_cost, 0.0, submits, pending, evaluations);
         in_buffer = &down_buffer;
         in_placed = down_placed[k];
@@ -484,15 +464,14 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
       const PemLevelSpec& spec = layout.levels[lambert];
       const double reach = pem_lobe(1.0).reach;
       Pass& pass = passes.emplace_back();
-      std::vector<glm::vec4> moments;
+      std::vector<PemLambertMoments> moments;
       for (size_t i = 0; i < n_stacks; ++i) {
         const Placed& src = placed[i][0];
         pass.add(make_job(placed[i][lambert], src.offset, src.fp, src.fp.width()),
                  exact_cost_per_texel(src.fp, base_w, base_h, reach));
         const PemLevel level0 = pem_level0_cpu(probe, lights[i].rect, base_w);
-        for (const glm::vec4& v : lambert_moments(src.fp, base_w, base_h, reach,
-                                                  [&](uint32_t x, uint32_t y) { return level0.texel(x % base_w, y); }))
-          moments.push_back(v);
+        moments.push_back(lambert_moments(src.fp, base_w, base_h, reach,
+                                          [&](uint32_t x, uint32_t y) { return level0.texel(x % base_w, y); }));
       }
       PEM_CHECK(exact_dispatch(pass, {&levels_buffer, &placeholder, &placeholder, &placeholder}, base_tab_buffer, base_w,
                                base_h, kOneBuffer, spec, 1.0, moments));
@@ -503,15 +482,14 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
       const PemLevelSpec& spec = layout.levels[k];
       const double reach = pem_lobe(spec.exponent).reach;
       Pass& pass = passes.emplace_back();
-      std::vector<glm::vec4> moments;
+      std::vector<PemLambertMoments> moments;
       for (size_t i = 0; i < n_stacks; ++i) {
         const TexelRect& r = lights[i].rect;
         pass.add(make_job(placed[i][k], (r.y0 * probe.width + r.x0) * 3, r, probe.width),
                  exact_cost_per_texel(r, probe.width, probe.height, reach));
         if (k == lambert)
-          for (const glm::vec4& v : lambert_moments(r, probe.width, probe.height, reach,
-                                                    [&](uint32_t x, uint32_t y) { return glm::dvec3(probe.rgb(x, y)); }))
-            moments.push_back(v);
+          moments.push_back(lambert_moments(r, probe.width, probe.height, reach,
+                                            [&](uint32_t x, uint32_t y) { return glm::dvec3(probe.rgb(x, y)); }));
       }
       PEM_CHECK(exact_dispatch(pass, probe_buffers.bindings(), probe_tab_buffer, probe.width, probe.height,
                                probe_buffers.floats_per_buffer(), spec, spec.exponent, moments));
