@@ -7,9 +7,9 @@
 #include <cstddef>
 #include <cstring>
 #include <deque>
+#include <memory>
 #include <numbers>
 #include <span>
-#include <string>
 
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
@@ -17,6 +17,7 @@
 #include "gpu/buffer.hpp"
 #include "gpu/compute_kernel.hpp"
 #include "gpu/probe_buffers.hpp"
+#include "pem/pem_build_plan.hpp"
 #include "pem/pem_params.hpp"
 #include "probe/equirect.hpp"
 #include "shaders/pem_downsample.comp.h"
@@ -37,27 +38,10 @@ constexpr double kExactEvaluationsPerSubmit = 4e8;
 // Exact filter: loop iterations one invocation may run per dispatch. llvmpipe ends every
 // loop of an invocation, silently, once they have run 65535 iterations in all.
 constexpr uint32_t kExactIterationsPerBand = 30000;
-// Level 0 loops over factor^2 probe texels per invocation: kept far below that limit too.
-constexpr uint32_t kMaxLevel0Factor = 128;
 // The most storage buffers a kernel binds (the exact kernel: four for its source, six more).
 constexpr uint32_t kMaxBindings = 10;
 // A source held in one buffer: every float index falls in the first.
 constexpr uint32_t kOneBuffer = 0xFFFFFFFFu;
-
-// A stored footprint: where it lives (in floats) in its buffer.
-struct Placed {
-  TexelRect fp;
-  uint32_t offset = 0;
-  bool valid = false;
-};
-
-uint32_t place(Placed& p, const TexelRect& fp, uint64_t& cursor) {
-  p.fp = fp;
-  p.offset = uint32_t(cursor);
-  p.valid = true;
-  cursor += fp.texels() * 3;
-  return p.offset;
-}
 
 // One dispatch over all stacks: its jobs, the group -> job table, and the buffers for them.
 struct Pass {
@@ -255,249 +239,231 @@ void schedule(const Dispatch& proto, const std::vector<double>& group_cost, doub
   }
 }
 
-}  // namespace
-
-Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const std::vector<Light>& lights,
-                                   const PemBuildParams& requested, PemBuildStats* stats) {
-  const auto t_start = std::chrono::steady_clock::now();
-  PEM_CHECK(validate_pem_inputs(probe, lights, requested));
-  const PemBuildParams params = pem_effective_params(probe, requested);
-  PEM_TRY(layout, pem_layout(params.base_width));
-  const std::vector<bool> needed = pem_needed_levels(layout, params.min_glossiness, params.max_glossiness);
-  const size_t n_levels = layout.levels.size();
-  const size_t lambert = n_levels - 1;
-  const uint32_t factor = probe.width / params.base_width;
-  if (factor > kMaxLevel0Factor)
-    return make_error(ErrorCode::Unsupported, "PEM level 0 would box " + std::to_string(factor) + " x " +
-                                                  std::to_string(factor) + " probe texels per texel (at most " +
-                                                  std::to_string(kMaxLevel0Factor) + "); use a larger base width");
-  const uint32_t base_w = params.base_width, base_h = base_w / 2;
-  const bool fast = params.filter == PemFilter::Fast;
-  const size_t n_stacks = lights.size();
-
-  // Which levels run: exact computes the needed ones; fast runs the pyramid down to the
-  // deepest needed pyramid level. Level 0 always (it is the fast chain's and the fast
-  // Lambert's source).
-  size_t deepest_pyramid = 0;
-  for (size_t k = 1; k < lambert; ++k)
-    if (needed[k]) deepest_pyramid = k;
-  std::vector<bool> computed(n_levels, false);
-  computed[0] = true;
-  for (size_t k = 1; k < n_levels; ++k) computed[k] = fast ? (k <= deepest_pyramid || (k == lambert && needed[k])) : needed[k];
-
-  std::vector<PemFastTables> tables(n_levels);
-  if (fast)
-    for (size_t k = 1; k <= deepest_pyramid; ++k) tables[k] = pem_fast_tables(layout.levels[k]);
-  const PemFastTables prefilter_tables = pem_fast_tables(pem_prefilter_spec(base_w));
-
-  // Plan every footprint and its place: `levels` holds all computed levels, `pre` the
-  // prefiltered level 0s, `down` the downsampled input of one level at a time.
-  std::vector<std::vector<Placed>> placed(n_stacks, std::vector<Placed>(n_levels));
-  std::vector<Placed> pre_placed(n_stacks);
-  std::vector<std::vector<Placed>> down_placed(n_levels, std::vector<Placed>(n_stacks));
-  uint64_t levels_floats = 0, pre_floats = 0, down_floats = 0;
-  for (size_t i = 0; i < n_stacks; ++i) {
-    const TexelRect fp0 = pem_level0_footprint(lights[i].rect, factor);
-    place(placed[i][0], fp0, levels_floats);
-    if (fast) {
-      TexelRect prev = fp0;
-      for (size_t k = 1; k <= deepest_pyramid; ++k) {
-        const PemLevelSpec& spec = layout.levels[k];
-        TexelRect in = prev;
-        if (spec.prefilter) {
-          in = pem_filter_footprint(prefilter_tables, in);
-          place(pre_placed[i], in, pre_floats);
-        }
-        if (spec.downsample) in = pem_downsample_footprint(in, layout.levels[k - 1].width);
-        prev = pem_filter_footprint(tables[k], in);
-        place(placed[i][k], prev, levels_floats);
-      }
-      if (computed[lambert]) {
-        const PemLevelSpec& spec = layout.levels[lambert];
-        place(placed[i][lambert],
-              pem_exact_footprint(fp0, base_w, base_h, pem_lobe(1.0).reach, spec.width, spec.height), levels_floats);
-      }
-    } else {
-      for (size_t k = 1; k < n_levels; ++k) {
-        if (!computed[k]) continue;
-        const PemLevelSpec& spec = layout.levels[k];
-        place(placed[i][k],
-              pem_exact_footprint(lights[i].rect, probe.width, probe.height, pem_lobe(spec.exponent).reach,
-                                  spec.width, spec.height),
-              levels_floats);
-      }
-    }
-  }
-  // The downsampled inputs, one level at a time, share one buffer.
-  if (fast)
-    for (size_t k = 1; k <= deepest_pyramid; ++k) {
-      if (!layout.levels[k].downsample) continue;
-      uint64_t cursor = 0;
-      for (size_t i = 0; i < n_stacks; ++i) {
-        const TexelRect in = layout.levels[k].prefilter ? pre_placed[i].fp : placed[i][k - 1].fp;
-        place(down_placed[k][i], pem_downsample_footprint(in, layout.levels[k - 1].width), cursor);
-      }
-      down_floats = std::max(down_floats, cursor);
-    }
-
-  // Device buffers.
+// The device side of a build: the source, the buffers the plan places footprints in, the
+// fast filter's tables and the kernels.
+struct PemBuildResources {
+  gpu::ProbeBuffers probe;
+  gpu::Buffer placeholder, levels, pre, down;
+  gpu::Buffer itab, ftab, probe_tab, base_tab;
+  std::vector<TableRef> table_refs;  // fast: per pyramid level, into itab / ftab
+  TableRef prefilter_ref;
+  std::shared_ptr<const gpu::ComputeKernel> level0, downsample, filter, exact;
   size_t device_bytes = 0;
+};
+
+Expected<PemBuildResources> allocate_build(gpu::Context& ctx, const Image& probe, const PemBuildPlan& plan) {
+  PemBuildResources r;
   PEM_TRY(probe_buffers, gpu::upload_probe(ctx, probe));
-  for (const gpu::Buffer& b : probe_buffers.buffers) device_bytes += size_t(b.size());
-  PEM_TRY(placeholder, make_storage(ctx, 0, device_bytes));
-  PEM_TRY(levels_buffer, make_storage(ctx, levels_floats, device_bytes));
-  PEM_TRY(pre_buffer, make_storage(ctx, pre_floats, device_bytes));
-  PEM_TRY(down_buffer, make_storage(ctx, down_floats, device_bytes));
+  r.probe = std::move(probe_buffers);
+  for (const gpu::Buffer& b : r.probe.buffers) r.device_bytes += size_t(b.size());
+  PEM_TRY(placeholder, make_storage(ctx, 0, r.device_bytes));
+  PEM_TRY(levels, make_storage(ctx, plan.levels_floats, r.device_bytes));
+  PEM_TRY(pre, make_storage(ctx, plan.pre_floats, r.device_bytes));
+  PEM_TRY(down, make_storage(ctx, plan.down_floats, r.device_bytes));
+  r.placeholder = std::move(placeholder);
+  r.levels = std::move(levels);
+  r.pre = std::move(pre);
+  r.down = std::move(down);
+
   std::vector<int32_t> itab;
   std::vector<float> ftab;
-  std::vector<TableRef> table_refs(n_levels);
-  TableRef prefilter_ref;
-  if (fast) {
-    prefilter_ref = append_tables(prefilter_tables, itab, ftab);
-    for (size_t k = 1; k <= deepest_pyramid; ++k) table_refs[k] = append_tables(tables[k], itab, ftab);
+  r.table_refs.resize(plan.layout.levels.size());
+  if (plan.fast) {
+    r.prefilter_ref = append_tables(plan.prefilter_tables, itab, ftab);
+    for (size_t k = 1; k <= plan.deepest_pyramid; ++k) r.table_refs[k] = append_tables(plan.tables[k], itab, ftab);
   }
-  PEM_TRY(itab_buffer, make_buffer(ctx, itab, device_bytes));
-  PEM_TRY(ftab_buffer, make_buffer(ctx, ftab, device_bytes));
-  PEM_TRY(probe_tab_buffer, make_buffer(ctx, fast ? std::vector<float>{} : source_table(probe.width, probe.height),
-                                        device_bytes));
-  PEM_TRY(base_tab_buffer, make_buffer(ctx, fast ? source_table(base_w, base_h) : std::vector<float>{}, device_bytes));
+  PEM_TRY(itab_buffer, make_buffer(ctx, itab, r.device_bytes));
+  PEM_TRY(ftab_buffer, make_buffer(ctx, ftab, r.device_bytes));
+  PEM_TRY(probe_tab, make_buffer(ctx, plan.fast ? std::vector<float>{} : source_table(probe.width, probe.height),
+                                 r.device_bytes));
+  PEM_TRY(base_tab, make_buffer(ctx, plan.fast ? source_table(plan.base_w, plan.base_h) : std::vector<float>{},
+                                r.device_bytes));
+  r.itab = std::move(itab_buffer);
+  r.ftab = std::move(ftab_buffer);
+  r.probe_tab = std::move(probe_tab);
+  r.base_tab = std::move(base_tab);
 
-  PEM_TRY(level0_kernel, ctx.kernel(pem_level0_comp, 7, sizeof(PemLevel0Params)));
-  PEM_TRY(downsample_kernel, ctx.kernel(pem_downsample_comp, 4, sizeof(PemDownsampleParams)));
-  PEM_TRY(filter_kernel, ctx.kernel(pem_filter_comp, 6, sizeof(PemFilterParams)));
-  PEM_TRY(exact_kernel, ctx.kernel(pem_exact_comp, kMaxBindings, sizeof(PemExactParams)));
+  PEM_TRY(level0, ctx.kernel(pem_level0_comp, 7, sizeof(PemLevel0Params)));
+  PEM_TRY(downsample, ctx.kernel(pem_downsample_comp, 4, sizeof(PemDownsampleParams)));
+  PEM_TRY(filter, ctx.kernel(pem_filter_comp, 6, sizeof(PemFilterParams)));
+  PEM_TRY(exact, ctx.kernel(pem_exact_comp, kMaxBindings, sizeof(PemExactParams)));
+  r.level0 = std::move(level0);
+  r.downsample = std::move(downsample);
+  r.filter = std::move(filter);
+  r.exact = std::move(exact);
+  return r;
+}
 
-  // Passes, in order, with their dispatches.
+// The recorded work: the passes, in order, and the dispatches of each submission.
+struct PemRecording {
   std::deque<Pass> passes;  // stable addresses: dispatches point at their buffers
-  std::vector<std::vector<Dispatch>> submits(1);
-  double pending = 0.0;
+  std::vector<std::vector<Dispatch>> submits = std::vector<std::vector<Dispatch>>(1);
+  double pending = 0.0;  // estimated cost of the last submission so far
   uint64_t evaluations = 0;
+};
 
-  {  // Level 0.
-    Pass& pass = passes.emplace_back();
-    for (size_t i = 0; i < n_stacks; ++i) pass.add(make_job(placed[i][0], 0, lights[i].rect, 0));
-    PEM_CHECK(pass.upload(ctx));
-    const PemLevel0Params push{probe.width, probe.height, probe_buffers.floats_per_buffer(), factor, base_w, 0};
-    const auto probe_bindings = probe_buffers.bindings();
-    schedule(make_dispatch(*level0_kernel,
-                           {probe_bindings[0], probe_bindings[1], probe_bindings[2], probe_bindings[3], &levels_buffer,
-                            &pass.job_buffer, &pass.group_buffer},
-                           push, offsetof(PemLevel0Params, group_base)),
-             pass.group_cost, 0.0, submits, pending, evaluations);
+// What the exact kernel reads: four buffers, each holding `floats_per_buffer` floats of a
+// `width` x `height` grid, and that grid's direction table.
+struct ExactSource {
+  std::array<const gpu::Buffer*, gpu::kProbeBufferCount> buffers{};
+  const gpu::Buffer* table = nullptr;
+  uint32_t width = 0, height = 0, floats_per_buffer = 0;
+};
+
+Status record_level0(gpu::Context& ctx, const Image& probe, const std::vector<Light>& lights,
+                     const PemBuildPlan& plan, PemBuildResources& res, PemRecording& rec) {
+  Pass& pass = rec.passes.emplace_back();
+  for (size_t i = 0; i < lights.size(); ++i) pass.add(make_job(plan.placed[i][0], 0, lights[i].rect, 0));
+  PEM_CHECK(pass.upload(ctx));
+  const PemLevel0Params push{probe.width, probe.height, res.probe.floats_per_buffer(), plan.factor, plan.base_w, 0};
+  const auto probe_bindings = res.probe.bindings();
+  schedule(make_dispatch(*res.level0,
+                         {probe_bindings[0], probe_bindings[1], probe_bindings[2], probe_bindings[3], &res.levels,
+                          &pass.job_buffer, &pass.group_buffer},
+                         push, offsetof(PemLevel0Params, group_base)),
+           pass.group_cost, 0.0, rec.submits, rec.pending, rec.evaluations);
+  return ok_status();
+}
+
+Status record_filter(gpu::Context& ctx, Pass& pass, const gpu::Buffer& in, const gpu::Buffer& out,
+                     const PemFastTables& t, const TableRef& ref, PemBuildResources& res, PemRecording& rec) {
+  PEM_CHECK(pass.upload(ctx));
+  const PemFilterParams push{t.width,       t.height,     ref.row_base,  ref.shift_base, ref.offset_base,
+                             ref.frac_base, ref.pre_base, ref.post_base, 0};
+  schedule(make_dispatch(*res.filter, {&in, &out, &pass.job_buffer, &pass.group_buffer, &res.itab, &res.ftab}, push,
+                         offsetof(PemFilterParams, group_base)),
+           pass.group_cost, 0.0, rec.submits, rec.pending, rec.evaluations);
+  return ok_status();
+}
+
+Status record_downsample(gpu::Context& ctx, Pass& pass, const gpu::Buffer& in, const PemLevelSpec& above,
+                         PemBuildResources& res, PemRecording& rec) {
+  PEM_CHECK(pass.upload(ctx));
+  const PemDownsampleParams push{above.width, above.height, 0};
+  schedule(make_dispatch(*res.downsample, {&in, &res.down, &pass.job_buffer, &pass.group_buffer}, push,
+                         offsetof(PemDownsampleParams, group_base)),
+           pass.group_cost, 0.0, rec.submits, rec.pending, rec.evaluations);
+  return ok_status();
+}
+
+// One dispatch per band of rows; a group's cost is its job's share for that band.
+Status record_exact(gpu::Context& ctx, Pass& pass, const ExactSource& src, const PemLevelSpec& spec, double exponent,
+                    const std::vector<PemLambertMoments>& moments, PemBuildResources& res, PemRecording& rec) {
+  PEM_CHECK(pass.upload(ctx));
+  const PemLobe lobe = pem_lobe(exponent);
+  std::vector<float> norms;
+  for (double z : pem_exact_row_norms(lobe, src.width, src.height, spec.width, spec.height)) norms.push_back(float(z));
+  PEM_TRY(norm_buffer, make_buffer(ctx, norms, res.device_bytes));
+  pass.norm_buffer = std::move(norm_buffer);
+  PEM_TRY(moment_buffer, make_buffer(ctx, moments, res.device_bytes));
+  pass.moment_buffer = std::move(moment_buffer);
+  for (uint32_t band = 0; band < pass.max_bands(); ++band) {
+    const PemExactParams push{src.width,           src.height,         src.floats_per_buffer,
+                              spec.width,          spec.height,        0,
+                              float(lobe.exponent), float(lobe.epsilon), float(lobe.cos_reach),
+                              float(lobe.reach),   band,               moments.empty() ? 0u : 1u};
+    std::vector<double> cost(pass.groups());
+    for (uint32_t g = 0; g < pass.groups(); ++g) {
+      const uint32_t bands = pass.bands(pass.group_job[g]);
+      cost[g] = band < bands ? pass.group_cost[g] / bands : 0.0;
+    }
+    schedule(make_dispatch(*res.exact,
+                           {src.buffers[0], src.buffers[1], src.buffers[2], src.buffers[3], &res.levels,
+                            &pass.job_buffer, &pass.group_buffer, src.table, &pass.norm_buffer, &pass.moment_buffer},
+                           push, offsetof(PemExactParams, group_base)),
+             cost, kExactEvaluationsPerSubmit, rec.submits, rec.pending, rec.evaluations);
   }
-  const auto filter_dispatch = [&](Pass& pass, const gpu::Buffer& in, const gpu::Buffer& out, const PemFastTables& t,
-                                   const TableRef& ref) -> Status {
-    PEM_CHECK(pass.upload(ctx));
-    const PemFilterParams push{t.width, t.height, ref.row_base, ref.shift_base, ref.offset_base,
-                          ref.frac_base, ref.pre_base, ref.post_base, 0};
-    schedule(make_dispatch(*filter_kernel, {&in, &out, &pass.job_buffer, &pass.group_buffer, &itab_buffer, &ftab_buffer},
-                           push, offsetof(PemFilterParams, group_base)),
-             pass.group_cost, 0.0, submits, pending, evaluations);
-    return ok_status();
-  };
-  // `src`: the four buffers of the source, each holding `floats_per_buffer` floats.
-  const auto exact_dispatch = [&](Pass& pass, const std::array<const gpu::Buffer*, gpu::kProbeBufferCount>& src,
-                                  const gpu::Buffer& tab, uint32_t src_w, uint32_t src_h, uint32_t floats_per_buffer,
-                                  const PemLevelSpec& spec, double exponent,
-                                  const std::vector<PemLambertMoments>& moments) -> Status {
-    PEM_CHECK(pass.upload(ctx));
-    const PemLobe lobe = pem_lobe(exponent);
-    std::vector<float> norms;
-    for (double z : pem_exact_row_norms(lobe, src_w, src_h, spec.width, spec.height)) norms.push_back(float(z));
-    PEM_TRY(norm_buffer, make_buffer(ctx, norms, device_bytes));
-    pass.norm_buffer = std::move(norm_buffer);
-    PEM_TRY(moment_buffer, make_buffer(ctx, moments, device_bytes));
-    pass.moment_buffer = std::move(moment_buffer);
-    // One dispatch per band of rows; a group's cost is its job's share for that band.
-    for (uint32_t band = 0; band < pass.max_bands(); ++band) {
-      const PemExactParams push{src_w, src_h, floats_per_buffer, spec.width, spec.height, 0, float(lobe.exponent),
-                           float(lobe.epsilon), float(lobe.cos_reach), float(lobe.reach), band,
-                           moments.empty() ? 0u : 1u};
-      std::vector<double> cost(pass.groups());
-      for (uint32_t g = 0; g < pass.groups(); ++g) {
-        const uint32_t bands = pass.bands(pass.group_job[g]);
-        cost[g] = band < bands ? pass.group_cost[g] / bands : 0.0;
-      }
-      schedule(make_dispatch(*exact_kernel,
-                             {src[0], src[1], src[2], src[3], &levels_buffer, &pass.job_buffer, &pass.group_buffer,
-                              &tab, &pass.norm_buffer, &pass.moment_buffer},
-                             push, offsetof(PemExactParams, group_base)),
-               cost, kExactEvaluationsPerSubmit, submits, pending, evaluations);
-    }
-    return ok_status();
-  };
+  return ok_status();
+}
 
-  if (fast) {
-    for (size_t k = 1; k <= deepest_pyramid; ++k) {
-      const PemLevelSpec& spec = layout.levels[k];
-      const PemLevelSpec& above = layout.levels[k - 1];
-      // Where this level's filter reads from: the level above, its prefiltered copy, or
-      // the downsampled copy.
-      const gpu::Buffer* in_buffer = &levels_buffer;
-      std::vector<Placed> in_placed(n_stacks);
-      for (size_t i = 0; i < n_stacks; ++i) in_placed[i] = placed[i][k - 1];
-      if (spec.prefilter) {
-        Pass& pass = passes.emplace_back();
-        for (size_t i = 0; i < n_stacks; ++i)
-          pass.add(make_job(pre_placed[i], in_placed[i].offset, in_placed[i].fp, 0));
-        PEM_CHECK(filter_dispatch(pass, levels_buffer, pre_buffer, prefilter_tables, prefilter_ref));
-        in_buffer = &pre_buffer;
-        in_placed = pre_placed;
-      }
-      if (spec.downsample) {
-        Pass& pass = passes.emplace_back();
-        for (size_t i = 0; i < n_stacks; ++i)
-          pass.add(make_job(down_placed[k][i], in_placed[i].offset, in_placed[i].fp, 0));
-        PEM_CHECK(pass.upload(ctx));
-        const PemDownsampleParams push{above.width, above.height, 0};
-        schedule(make_dispatch(*downsample_kernel, {in_buffer, &down_buffer, &pass.job_buffer, &pass.group_buffer}, push,
-                               offsetof(PemDownsampleParams, group_base)),
-                 pass.group_cost, 0.0, submits, pending, evaluations);
-        in_buffer = &down_buffer;
-        in_placed = down_placed[k];
-      }
-      Pass& pass = passes.emplace_back();
-      for (size_t i = 0; i < n_stacks; ++i) pass.add(make_job(placed[i][k], in_placed[i].offset, in_placed[i].fp, 0));
-      PEM_CHECK(filter_dispatch(pass, *in_buffer, levels_buffer, tables[k], table_refs[k]));
-    }
-    if (computed[lambert]) {
-      const PemLevelSpec& spec = layout.levels[lambert];
-      const double reach = pem_lobe(1.0).reach;
-      Pass& pass = passes.emplace_back();
-      std::vector<PemLambertMoments> moments;
-      for (size_t i = 0; i < n_stacks; ++i) {
-        const Placed& src = placed[i][0];
-        pass.add(make_job(placed[i][lambert], src.offset, src.fp, src.fp.width()),
-                 exact_cost_per_texel(src.fp, base_w, base_h, reach));
-        const PemLevel level0 = pem_level0_cpu(probe, lights[i].rect, base_w);
-        moments.push_back(lambert_moments(src.fp, base_w, base_h, reach,
-                                          [&](uint32_t x, uint32_t y) { return level0.texel(x % base_w, y); }));
-      }
-      PEM_CHECK(exact_dispatch(pass, {&levels_buffer, &placeholder, &placeholder, &placeholder}, base_tab_buffer, base_w,
-                               base_h, kOneBuffer, spec, 1.0, moments));
-    }
+// Fast pyramid level k: filtered from the level above, its prefiltered copy, or the
+// downsampled copy of either.
+Status record_pyramid_level(gpu::Context& ctx, const PemBuildPlan& plan, size_t k, PemBuildResources& res,
+                            PemRecording& rec) {
+  const size_t n_stacks = plan.placed.size();
+  const PemLevelSpec& spec = plan.layout.levels[k];
+  const gpu::Buffer* in_buffer = &res.levels;
+  std::vector<Placed> in_placed(n_stacks);
+  for (size_t i = 0; i < n_stacks; ++i) in_placed[i] = plan.placed[i][k - 1];
+  if (spec.prefilter) {
+    Pass& pass = rec.passes.emplace_back();
+    for (size_t i = 0; i < n_stacks; ++i)
+      pass.add(make_job(plan.pre_placed[i], in_placed[i].offset, in_placed[i].fp, 0));
+    PEM_CHECK(record_filter(ctx, pass, res.levels, res.pre, plan.prefilter_tables, res.prefilter_ref, res, rec));
+    in_buffer = &res.pre;
+    in_placed = plan.pre_placed;
+  }
+  if (spec.downsample) {
+    Pass& pass = rec.passes.emplace_back();
+    for (size_t i = 0; i < n_stacks; ++i)
+      pass.add(make_job(plan.down_placed[k][i], in_placed[i].offset, in_placed[i].fp, 0));
+    PEM_CHECK(record_downsample(ctx, pass, *in_buffer, plan.layout.levels[k - 1], res, rec));
+    in_buffer = &res.down;
+    in_placed = plan.down_placed[k];
+  }
+  Pass& pass = rec.passes.emplace_back();
+  for (size_t i = 0; i < n_stacks; ++i) pass.add(make_job(plan.placed[i][k], in_placed[i].offset, in_placed[i].fp, 0));
+  return record_filter(ctx, pass, *in_buffer, res.levels, plan.tables[k], res.table_refs[k], res, rec);
+}
+
+// The fast Lambert level: the exact lobe over each stack's level 0, with its closed form.
+Status record_fast_lambert(gpu::Context& ctx, const Image& probe, const std::vector<Light>& lights,
+                           const PemBuildPlan& plan, PemBuildResources& res, PemRecording& rec) {
+  const double reach = pem_lobe(1.0).reach;
+  Pass& pass = rec.passes.emplace_back();
+  std::vector<PemLambertMoments> moments;
+  for (size_t i = 0; i < lights.size(); ++i) {
+    const Placed& src = plan.placed[i][0];
+    pass.add(make_job(plan.placed[i][plan.lambert], src.offset, src.fp, src.fp.width()),
+             exact_cost_per_texel(src.fp, plan.base_w, plan.base_h, reach));
+    const PemLevel level0 = pem_level0_cpu(probe, lights[i].rect, plan.base_w);
+    moments.push_back(lambert_moments(src.fp, plan.base_w, plan.base_h, reach,
+                                      [&](uint32_t x, uint32_t y) { return level0.texel(x % plan.base_w, y); }));
+  }
+  const ExactSource src{{&res.levels, &res.placeholder, &res.placeholder, &res.placeholder},
+                        &res.base_tab,
+                        plan.base_w,
+                        plan.base_h,
+                        kOneBuffer};
+  return record_exact(ctx, pass, src, plan.layout.levels[plan.lambert], 1.0, moments, res, rec);
+}
+
+// Exact level k of every stack, straight from the probe.
+Status record_exact_level(gpu::Context& ctx, const Image& probe, const std::vector<Light>& lights,
+                          const PemBuildPlan& plan, size_t k, PemBuildResources& res, PemRecording& rec) {
+  const PemLevelSpec& spec = plan.layout.levels[k];
+  const double reach = pem_lobe(spec.exponent).reach;
+  Pass& pass = rec.passes.emplace_back();
+  std::vector<PemLambertMoments> moments;
+  for (size_t i = 0; i < lights.size(); ++i) {
+    const TexelRect& r = lights[i].rect;
+    pass.add(make_job(plan.placed[i][k], (r.y0 * probe.width + r.x0) * 3, r, probe.width),
+             exact_cost_per_texel(r, probe.width, probe.height, reach));
+    if (k == plan.lambert)
+      moments.push_back(lambert_moments(r, probe.width, probe.height, reach,
+                                        [&](uint32_t x, uint32_t y) { return glm::dvec3(probe.rgb(x, y)); }));
+  }
+  const ExactSource src{res.probe.bindings(), &res.probe_tab, probe.width, probe.height,
+                        res.probe.floats_per_buffer()};
+  return record_exact(ctx, pass, src, spec, spec.exponent, moments, res, rec);
+}
+
+Expected<PemRecording> record_build(gpu::Context& ctx, const Image& probe, const std::vector<Light>& lights,
+                                    const PemBuildPlan& plan, PemBuildResources& res) {
+  PemRecording rec;
+  PEM_CHECK(record_level0(ctx, probe, lights, plan, res, rec));
+  if (plan.fast) {
+    for (size_t k = 1; k <= plan.deepest_pyramid; ++k) PEM_CHECK(record_pyramid_level(ctx, plan, k, res, rec));
+    if (plan.computed[plan.lambert]) PEM_CHECK(record_fast_lambert(ctx, probe, lights, plan, res, rec));
   } else {
-    for (size_t k = 1; k < n_levels; ++k) {
-      if (!computed[k]) continue;
-      const PemLevelSpec& spec = layout.levels[k];
-      const double reach = pem_lobe(spec.exponent).reach;
-      Pass& pass = passes.emplace_back();
-      std::vector<PemLambertMoments> moments;
-      for (size_t i = 0; i < n_stacks; ++i) {
-        const TexelRect& r = lights[i].rect;
-        pass.add(make_job(placed[i][k], (r.y0 * probe.width + r.x0) * 3, r, probe.width),
-                 exact_cost_per_texel(r, probe.width, probe.height, reach));
-        if (k == lambert)
-          moments.push_back(lambert_moments(r, probe.width, probe.height, reach,
-                                            [&](uint32_t x, uint32_t y) { return glm::dvec3(probe.rgb(x, y)); }));
-      }
-      PEM_CHECK(exact_dispatch(pass, probe_buffers.bindings(), probe_tab_buffer, probe.width, probe.height,
-                               probe_buffers.floats_per_buffer(), spec, spec.exponent, moments));
-    }
+    for (size_t k = 1; k < plan.layout.levels.size(); ++k)
+      if (plan.computed[k]) PEM_CHECK(record_exact_level(ctx, probe, lights, plan, k, res, rec));
   }
+  return rec;
+}
 
-  // Submit.
-  const auto t_gpu = std::chrono::steady_clock::now();
+// Runs the submissions in order; returns how many there were.
+Expected<uint32_t> submit_build(gpu::Context& ctx, const std::vector<std::vector<Dispatch>>& submits) {
   uint32_t submissions = 0;
   for (const auto& batch : submits) {
     if (batch.empty()) continue;
@@ -512,33 +478,54 @@ Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const 
     PEM_CHECK(recorded);
     ++submissions;
   }
-  const double gpu_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_gpu).count();
+  return submissions;
+}
 
-  // Read back the levels that were asked for.
-  PEM_TRY(all, levels_buffer.download_as<float>(size_t(levels_floats)));
+// The levels that were asked for, copied out of the levels buffer.
+Expected<PemSet> read_back(const PemBuildPlan& plan, const gpu::Buffer& levels) {
+  PEM_TRY(all, levels.download_as<float>(size_t(plan.levels_floats)));
+  const size_t n_levels = plan.layout.levels.size();
   PemSet set;
-  set.params = params;
-  set.stacks.resize(n_stacks);
-  for (size_t i = 0; i < n_stacks; ++i) {
+  set.params = plan.params;
+  set.stacks.resize(plan.placed.size());
+  for (size_t i = 0; i < set.stacks.size(); ++i) {
     PemStack& stack = set.stacks[i];
     stack.levels.resize(n_levels);
     for (size_t k = 0; k < n_levels; ++k) {
       PemLevel& level = stack.levels[k];
-      level.width = layout.levels[k].width;
-      level.height = layout.levels[k].height;
-      level.glossiness = layout.levels[k].glossiness;
-      if (!needed[k] || !placed[i][k].valid) continue;
-      level.footprint = placed[i][k].fp;
-      const auto first = all.begin() + placed[i][k].offset;
+      const PemLevelSpec& spec = plan.layout.levels[k];
+      level.width = spec.width;
+      level.height = spec.height;
+      level.glossiness = spec.glossiness;
+      const Placed& placed = plan.placed[i][k];
+      if (!plan.needed[k] || !placed.valid) continue;
+      level.footprint = placed.fp;
+      const auto first = all.begin() + placed.offset;
       level.rgb.assign(first, first + ptrdiff_t(level.footprint.texels() * 3));
     }
   }
+  return set;
+}
+
+}  // namespace
+
+Expected<PemSet> build_pem_set_gpu(gpu::Context& ctx, const Image& probe, const std::vector<Light>& lights,
+                                   const PemBuildParams& requested, PemBuildStats* stats) {
+  const auto t_start = std::chrono::steady_clock::now();
+  PEM_CHECK(validate_pem_inputs(probe, lights, requested));
+  PEM_TRY(plan, plan_pem_build(probe, lights, requested));
+  PEM_TRY(res, allocate_build(ctx, probe, plan));
+  PEM_TRY(rec, record_build(ctx, probe, lights, plan, res));
+  const auto t_gpu = std::chrono::steady_clock::now();
+  PEM_TRY(submissions, submit_build(ctx, rec.submits));
+  const double gpu_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_gpu).count();
+  PEM_TRY(set, read_back(plan, res.levels));
   if (stats) {
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     stats->gpu_seconds = gpu_seconds;
-    stats->lobe_evaluations = evaluations;
+    stats->lobe_evaluations = rec.evaluations;
     stats->submissions = submissions;
-    stats->device_bytes = device_bytes;
+    stats->device_bytes = res.device_bytes;
   }
   return set;
 }
