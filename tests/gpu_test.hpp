@@ -1,12 +1,15 @@
 #pragma once
 // GPU tests share one Vulkan context per test process (created with the options of
 // the environment: the suite sets PEM_VALIDATION=1). Any validation message raised
-// during a test fails that test.
+// during a test fails that test: the test's scope collects those of the test thread,
+// the requests' scopes included.
 #include <memory>
+#include <optional>
 
 #include <gtest/gtest.h>
 
 #include "gpu/context.hpp"
+#include "gpu/validation_scope.hpp"
 
 namespace pem::testing {
 
@@ -21,6 +24,7 @@ class GpuTest : public ::testing::Test {
 
  private:
   gpu::Context* ctx_ = nullptr;
+  std::optional<gpu::ValidationScope> scope_;
 };
 
 }  // namespace pem::testing

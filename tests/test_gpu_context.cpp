@@ -1,8 +1,15 @@
+#include <barrier>
+#include <string>
+#include <string_view>
+#include <thread>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "gpu/buffer.hpp"
 #include "gpu/context.hpp"
 #include "gpu/image.hpp"
+#include "gpu/validation_scope.hpp"
 #include "gpu_test.hpp"
 
 namespace {
@@ -60,17 +67,79 @@ TEST(GpuContext, DeviceFilterMatchesCaseInsensitively) {
   EXPECT_EQ((*chosen)->info().name, (*any)->info().name);
 }
 
-TEST_F(GpuTest, ValidationLayerCapturesMisuse) {
-  // A zero-sized buffer breaks VUID-VkBufferCreateInfo-size-00912: the layer must say so.
+// A zero-sized buffer breaks VUID-VkBufferCreateInfo-size-00912: the layer must say so.
+void create_buffer(pem::gpu::Context& ctx, VkDeviceSize size) {
   VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
-  info.size = 0;
+  info.size = size;
   info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
   VkBuffer buffer = VK_NULL_HANDLE;
-  const VkResult result = vkCreateBuffer(gpu().device(), &info, nullptr, &buffer);
-  if (result == VK_SUCCESS) vkDestroyBuffer(gpu().device(), buffer, nullptr);
+  if (vkCreateBuffer(ctx.device(), &info, nullptr, &buffer) == VK_SUCCESS) vkDestroyBuffer(ctx.device(), buffer, nullptr);
+}
+
+TEST_F(GpuTest, ValidationLayerCapturesMisuse) {
+  pem::gpu::ValidationScope scope;
+  create_buffer(gpu(), 0);
+  const auto messages = scope.take();
+  ASSERT_FALSE(messages.empty());
+  EXPECT_EQ(messages.front().severity, "error");
+}
+
+TEST_F(GpuTest, ValidationMessageOutsideEveryScopeIsUnattributed) {
+  std::thread([&] { create_buffer(gpu(), 0); }).join();
   const auto messages = gpu().take_validation_messages();
   ASSERT_FALSE(messages.empty());
   EXPECT_EQ(messages.front().severity, "error");
+}
+
+TEST_F(GpuTest, ValidationMessagesGoOnlyToTheScopeOfTheThreadThatCausedThem) {
+  std::barrier both_open(2), both_done(2);
+  std::vector<pem::gpu::ValidationMessage> misuse, valid;
+  std::thread misusing([&] {
+    pem::gpu::ValidationScope scope;
+    both_open.arrive_and_wait();
+    create_buffer(gpu(), 0);
+    both_done.arrive_and_wait();
+    misuse = scope.take();
+  });
+  std::thread correct([&] {
+    pem::gpu::ValidationScope scope;
+    both_open.arrive_and_wait();
+    create_buffer(gpu(), 256);
+    both_done.arrive_and_wait();
+    valid = scope.take();
+  });
+  misusing.join();
+  correct.join();
+  EXPECT_FALSE(misuse.empty());
+  EXPECT_TRUE(valid.empty());
+  EXPECT_TRUE(gpu().take_validation_messages().empty());
+}
+
+TEST_F(GpuTest, ClosedScopePassesItsMessagesToTheEnclosingScope) {
+  pem::gpu::ValidationScope outer;
+  {
+    pem::gpu::ValidationScope inner;
+    create_buffer(gpu(), 0);
+    EXPECT_FALSE(inner.messages().empty());
+    EXPECT_TRUE(outer.messages().empty());
+  }
+  EXPECT_FALSE(outer.take().empty());
+}
+
+TEST(GpuContext, MessagesLeftAtTeardownGoToTheLogSink) {
+  auto options = pem::gpu::context_options_from_environment();
+  if (!options.validation) GTEST_SKIP() << "needs PEM_VALIDATION=1";
+  std::vector<std::string> lines;
+  options.log = [&](pem::LogLevel level, std::string_view text) {
+    lines.push_back(std::string(pem::log_level_name(level)) + ": " + std::string(text));
+  };
+  {
+    auto ctx = pem::gpu::Context::create(options);
+    ASSERT_TRUE(ctx.ok()) << ctx.error().message;
+    create_buffer(**ctx, 0);
+  }
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines.front().rfind("error: Vulkan validation error", 0), 0u) << lines.front();
 }
 
 TEST_F(GpuTest, DeviceImageRoundTripsFloatTexelsBitExactly) {

@@ -34,12 +34,15 @@ void GpuTest::SetUp() {
   ctx_ = shared_gpu();
   ASSERT_NE(ctx_, nullptr) << "no Vulkan context: " << shared_gpu_error();
   ctx_->take_validation_messages();
+  scope_.emplace();
 }
 
 void GpuTest::TearDown() {
   if (!ctx_) return;
-  for (const auto& m : ctx_->take_validation_messages())
-    ADD_FAILURE() << "Vulkan validation " << m.severity << ": " << m.text;
+  std::vector<gpu::ValidationMessage> messages = scope_->take();
+  scope_.reset();
+  for (auto& m : ctx_->take_validation_messages()) messages.push_back(std::move(m));
+  for (const auto& m : messages) ADD_FAILURE() << "Vulkan validation " << m.severity << ": " << m.text;
 }
 
 }  // namespace pem::testing

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cstdio>
 #include <cstdlib>
 #include <optional>
 #include <cstring>
@@ -19,9 +18,9 @@ VKAPI_ATTR VkBool32 VKAPI_CALL on_validation_message(VkDebugUtilsMessageSeverity
                                                       VkDebugUtilsMessageTypeFlagsEXT,
                                                       const VkDebugUtilsMessengerCallbackDataEXT* data,
                                                       void* user) {
-  auto* context = static_cast<Context*>(user);
   const bool error = (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT) != 0;
-  context->add_validation_message({error ? "error" : "warning", data->pMessage ? data->pMessage : ""});
+  ValidationMessage message{error ? "error" : "warning", data->pMessage ? data->pMessage : ""};
+  if (!ValidationScope::deliver(message)) static_cast<Context*>(user)->add_validation_message(std::move(message));
   return VK_FALSE;
 }
 
@@ -84,6 +83,7 @@ ContextOptions context_options_from_environment() {
 Expected<std::unique_ptr<Context>> Context::create(const ContextOptions& options) {
   std::unique_ptr<Context> ctx(new Context());
   ctx->submit_timeout_ = options.submit_timeout;
+  ctx->log_ = options.log;
 
   std::vector<const char*> layers;
   std::vector<const char*> extensions;
@@ -205,7 +205,9 @@ Context::~Context() {
   }
   if (instance_) vkDestroyInstance(instance_, nullptr);
   // Messages raised while tearing down (leaked objects) have no one left to read them.
-  for (const auto& m : messages_) std::fprintf(stderr, "pemrender: Vulkan validation %s: %s\n", m.severity.c_str(), m.text.c_str());
+  if (!log_) return;
+  for (const auto& m : messages_)
+    log_(m.severity == "error" ? LogLevel::Error : LogLevel::Warning, "Vulkan validation " + m.severity + ": " + m.text);
 }
 
 Status Context::submit_and_wait(const std::function<void(VkCommandBuffer)>& record) {

@@ -15,6 +15,8 @@
 #include <vulkan/vulkan.h>
 
 #include "core/expected.hpp"
+#include "core/log.hpp"
+#include "gpu/validation_scope.hpp"
 
 namespace pem::gpu {
 
@@ -27,6 +29,9 @@ struct ContextOptions {
   // Caps the storage range the renderer plans with (0: the device's own), so the paths that
   // split data over several buffers can be exercised with small inputs.
   VkDeviceSize max_storage_buffer_range = 0;
+  // Where the context reports what it cannot return: validation messages still held when
+  // it is destroyed. Empty: they are dropped.
+  LogSink log;
 };
 
 // Reads PEM_VALIDATION=1 and PEM_DEVICE=<name substring> from the environment.
@@ -39,11 +44,6 @@ struct DeviceInfo {
   std::string driver;
   VkDeviceSize max_storage_buffer_range = 0;
   uint32_t max_compute_workgroup_invocations = 0;
-};
-
-struct ValidationMessage {
-  std::string severity;  // "error" or "warning"
-  std::string text;
 };
 
 class Context {
@@ -66,6 +66,8 @@ class Context {
   Expected<uint32_t> find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags required,
                                       VkMemoryPropertyFlags preferred) const;
 
+  // Messages raised outside any ValidationScope (validation_scope.hpp), and those of
+  // scopes that closed with no enclosing one.
   std::vector<ValidationMessage> take_validation_messages();
   void add_validation_message(ValidationMessage message);
 
@@ -88,6 +90,7 @@ class Context {
   VkPhysicalDeviceMemoryProperties memory_{};
   DeviceInfo info_;
   std::chrono::milliseconds submit_timeout_{60000};
+  LogSink log_;
 
   std::mutex queue_mutex_;
   std::mutex messages_mutex_;
