@@ -5,35 +5,36 @@
 
 #include "reference_tracer.hpp"
 #include "scene_inputs.hpp"
+#include "session_probes.hpp"
 
 namespace pem::api {
 namespace {
 
-// The material rules of the PEM render: the mirror override wins, then a request's
-// glossiness, then the Lambert override; otherwise the glTF model.
-ReferenceShading reference_shading(const RenderRequest& r) {
-  ReferenceShading s;
-  if (r.material_override == MaterialOverride::Mirror) {
-    s.material = ReferenceMaterial::Mirror;
-  } else if (r.glossiness) {
-    s.material = ReferenceMaterial::Uniform;
-    s.glossiness = Glossiness{*r.glossiness};
-  } else if (r.material_override == MaterialOverride::Lambert) {
-    s.material = ReferenceMaterial::Lambert;
+ReferenceMaterial reference_material(MaterialRule rule) {
+  switch (rule) {
+    case MaterialRule::Model: return ReferenceMaterial::MetallicRoughness;
+    case MaterialRule::Lambert: return ReferenceMaterial::Lambert;
+    case MaterialRule::Uniform: return ReferenceMaterial::Uniform;
+    case MaterialRule::Mirror: return ReferenceMaterial::Mirror;
   }
-  s.background = r.background == BackgroundMode::Probe         ? ReferenceBackground::Probe
-                 : r.background == BackgroundMode::Transparent ? ReferenceBackground::Transparent
-                                                               : ReferenceBackground::Colour;
+  return ReferenceMaterial::MetallicRoughness;
+}
+
+ReferenceShading reference_shading(const RenderRequest& r, const MaterialShading& material) {
+  ReferenceShading s;
+  s.material = reference_material(material.rule);
+  if (material.rule == MaterialRule::Uniform) s.glossiness = material.glossiness;
+  s.background = r.background;
   s.background_colour = r.background_colour;
   return s;
 }
 
 }  // namespace
 
-Expected<RenderResult> render_reference_job(const RenderRequest& request) {
+Expected<RenderResult> render_reference_job(const RenderRequest& request, const LoadedProbe& probe, const Scene& scene,
+                                            const MaterialShading& material) {
   RenderResult result;
-  PEM_TRY(probe_image, load_valid_probe(request.probe, result.notes));
-  PEM_TRY(scene, load_scene(request.scene));
+  result.notes = probe.notes;
   for (auto& w : scene.warnings) result.notes.push_back("scene: " + w);
   if (scene.triangle_count() == 0) result.notes.push_back("scene: no triangles; the frame is background only");
 
@@ -42,8 +43,8 @@ Expected<RenderResult> render_reference_job(const RenderRequest& request) {
 
   ReferenceOptions options;
   if (request.samples) options.samples = *request.samples;
-  PEM_TRY(traced, render_reference(scene, probe_image, Degrees{request.probe_rotation_deg}, basis,
-                                   reference_shading(request), options));
+  PEM_TRY(traced, render_reference(scene, probe.image, Degrees{request.probe_rotation_deg}, basis,
+                                   reference_shading(request, material), options));
   result.frame = std::move(traced.frame);
   result.noise_rel_rms = traced.noise_rel_rms;
   char note[128];
@@ -51,6 +52,12 @@ Expected<RenderResult> render_reference_job(const RenderRequest& request) {
                 traced.noise_rel_rms);
   result.notes.push_back(note);
   return result;
+}
+
+Expected<RenderResult> render_reference_job(const RenderRequest& request) {
+  PEM_TRY(probe, read_loaded_probe(request.probe));
+  PEM_TRY(scene, load_scene(request.scene));
+  return render_reference_job(request, probe, scene, material_shading(request));
 }
 
 }  // namespace pem::api

@@ -24,10 +24,13 @@
 #include "image/image_io.hpp"
 #include "probe/default_sky.hpp"
 #include "embree_scene.hpp"
+#include "file_key.hpp"
 #include "reference_inputs.hpp"
 #include "reference_job.hpp"
 #include "region_visibility.hpp"
+#include "material_rule.hpp"
 #include "render_session.hpp"
+#include "session_probes.hpp"
 #include "scene_inputs.hpp"
 
 namespace pem::api {
@@ -80,31 +83,8 @@ KeptLights keep_contributing_lights(const ProbeLighting& lighting, const Image& 
   return kept;
 }
 
-// Changes to the file (its size or time) make a new entry; "default" is built in.
-// A file's identity for the session's caches: path, size and modification time.
-std::string file_key(const std::string& path) {
-  if (path == "default") return "default";
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(path, ec);
-  const auto time = std::filesystem::last_write_time(path, ec);
-  return "size=" + std::to_string(ec ? 0 : size) + "/time=" + std::to_string(ec ? 0 : time.time_since_epoch().count()) +
-         "/" + std::filesystem::absolute(path).string();
-}
-
 std::string scene_key(const std::string& path, MaterialOverride override) {
   return "scene/override=" + std::to_string(int(override)) + "/" + file_key(path);
-}
-
-Expected<std::shared_ptr<const LoadedProbe>> session_probe(RenderSession& session, const std::string& path) {
-  return session.probes().get_or_build("probe/" + file_key(path),
-                                       [&]() -> Expected<std::pair<std::shared_ptr<const LoadedProbe>, size_t>> {
-    auto loaded = std::make_shared<LoadedProbe>();
-    PEM_TRY(image, load_valid_probe(path, loaded->notes));
-    loaded->image = std::move(image);
-    loaded->pixel_hash = hash_probe_pixels(loaded->image);
-    const size_t bytes = loaded->image.pixels.size() * sizeof(float);
-    return std::pair<std::shared_ptr<const LoadedProbe>, size_t>(std::move(loaded), bytes);
-  });
 }
 
 size_t mesh_bytes(const GpuMesh& m) {
@@ -134,9 +114,8 @@ Expected<std::shared_ptr<const DeviceScene>> device_scene(RenderSession& session
 
 // The overrides (and a uniform glossiness) shade with the base colour only; otherwise the
 // materials' metallic-roughness model applies.
-SurfaceInputs surface_inputs(const RenderRequest& r) {
-  return r.material_override == MaterialOverride::None && !r.glossiness ? SurfaceInputs::MetallicRoughness
-                                                                        : SurfaceInputs::BaseColour;
+SurfaceInputs surface_inputs(const MaterialShading& m) {
+  return m.rule == MaterialRule::Model ? SurfaceInputs::MetallicRoughness : SurfaceInputs::BaseColour;
 }
 
 struct GlossinessRange {
@@ -156,17 +135,11 @@ GlossinessRange needed_glossiness(const Scene& scene, SurfaceInputs inputs, Glos
   return range;
 }
 
-Glossiness shading_glossiness(const RenderRequest& r) {
-  if (r.material_override == MaterialOverride::Mirror) return Glossiness{1.0};
-  if (r.glossiness) return Glossiness{*r.glossiness};
-  return Glossiness{0.0};
-}
-
 void fill_background(Image& frame, const RenderRequest& request) {
   for (uint32_t y = 0; y < frame.height; ++y)
     for (uint32_t x = 0; x < frame.width; ++x) {
       float* p = frame.at(x, y);
-      const bool colour = request.background == BackgroundMode::Colour;
+      const bool colour = request.background == Background::Colour;
       for (int c = 0; c < 3; ++c) p[c] = colour ? request.background_colour[size_t(c)] : 0.0f;
       p[3] = 0.0f;
     }
@@ -200,17 +173,17 @@ class StageClock {
   std::chrono::steady_clock::time_point last_;
 };
 
-}  // namespace
+Expected<RenderResult> render_traced(RenderSession& session, const RenderRequest& request, const LoadedProbe& probe) {
+  PEM_TRY(loaded_scene, device_scene(session, request, scene_key(request.scene, request.material_override)));
+  return render_reference_job(request, probe, loaded_scene->scene, material_shading(request));
+}
 
-Expected<RenderResult> render(RenderSession& session, const RenderRequest& request) {
-  if (request.quality == Quality::Reference) return render_reference_job(request);
+Expected<RenderResult> render_on_device(RenderSession& session, const RenderRequest& request, const LoadedProbe& probe) {
   gpu::Context& ctx = session.gpu();
   RenderResult result;
   StageClock clock(result.stages);
-  PEM_TRY(probe, session_probe(session, request.probe));
-  const Image& probe_image = probe->image;
-  result.notes.insert(result.notes.end(), probe->notes.begin(), probe->notes.end());
-  clock.mark("probe");
+  const Image& probe_image = probe.image;
+  result.notes.insert(result.notes.end(), probe.notes.begin(), probe.notes.end());
   const std::string scene_id = scene_key(request.scene, request.material_override);
   PEM_TRY(loaded_scene, device_scene(session, request, scene_id));
   clock.mark("scene");
@@ -222,7 +195,7 @@ Expected<RenderResult> render(RenderSession& session, const RenderRequest& reque
 
   if (scene.triangle_count() == 0) {
     result.notes.push_back("scene: no triangles; the frame is background only");
-    if (request.background == BackgroundMode::Probe) {
+    if (request.background == Background::Probe) {
       PEM_TRY(frame, render_background(ctx, probe_image, Degrees{request.probe_rotation_deg}, basis));
       result.frame = std::move(frame);
     } else {
@@ -234,16 +207,15 @@ Expected<RenderResult> render(RenderSession& session, const RenderRequest& reque
 
   const GpuMesh& mesh = loaded_scene->mesh;
   PEM_TRY(pass, session.gbuffer_pass());
-  const SurfaceInputs inputs = surface_inputs(request);
+  const MaterialShading material = material_shading(request);
+  const SurfaceInputs inputs = surface_inputs(material);
   PEM_TRY(gbuffer, pass->render(mesh, basis, inputs));
   clock.mark("gbuffer");
   ShadingOptions shading;
   shading.inputs = inputs;
-  shading.glossiness = shading_glossiness(request);
+  shading.glossiness = material.glossiness;
   shading.rotation = Degrees{request.probe_rotation_deg};
-  shading.background = request.background == BackgroundMode::Probe         ? Background::Probe
-                       : request.background == BackgroundMode::Transparent ? Background::Transparent
-                                                                           : Background::Colour;
+  shading.background = request.background;
   shading.background_colour = request.background_colour;
   if (inputs == SurfaceInputs::BaseColour && shading.glossiness.value >= 1.0) {
     // The mirror reads the probe itself in r: no regions, stacks or shadows.
@@ -262,7 +234,7 @@ Expected<RenderResult> render(RenderSession& session, const RenderRequest& reque
   const GlossinessRange range = needed_glossiness(scene, inputs, shading.glossiness);
   params.pem.min_glossiness = range.min;
   params.pem.max_glossiness = range.max;
-  const std::string lighting_key = lighting_cache_key(probe->pixel_hash, params);
+  const std::string lighting_key = lighting_cache_key(probe.pixel_hash, params);
   PEM_TRY(built, session.lighting().get(ctx, probe_image, lighting_key, params));
   clock.mark("lighting");
   if (!built->lights.note.empty()) result.notes.push_back("lights: " + built->lights.note);
@@ -311,20 +283,40 @@ Expected<RenderResult> render(RenderSession& session, const RenderRequest& reque
   return result;
 }
 
+}  // namespace
+
+Expected<RenderResult> render(RenderSession& session, const RenderRequest& request) {
+  const auto start = std::chrono::steady_clock::now();
+  PEM_TRY(probe, session_probe(session, request.probe));
+  const double probe_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  auto result = render(session, request, *probe);
+  if (result.ok()) result->stages.insert(result->stages.begin(), StageTime{"probe", probe_seconds});
+  return result;
+}
+
+Expected<RenderResult> render(RenderSession& session, const RenderRequest& request, const LoadedProbe& probe) {
+  // The request's Vulkan calls run on this thread (the layer reports on the calling thread).
+  gpu::ValidationScope scope;
+  auto result = request.quality == Quality::Reference ? render_traced(session, request, probe)
+                                                      : render_on_device(session, request, probe);
+  if (result.ok()) result->validation = scope.messages();
+  return result;
+}
+
 Expected<RenderResult> render(gpu::Context& ctx, const RenderRequest& request) {
   PEM_TRY(session, RenderSession::create(ctx));
   return render(*session, request);
 }
 
 Expected<std::vector<uint8_t>> encode_output(const Image& frame, const OutputOptions& output,
-                                             BackgroundMode background) {
+                                             Background background) {
   EncodeOptions options;
   options.format = output.format;
   options.exr_half = output.half;
   options.png_bit_depth = output.bit_depth;
   if (output.format == ImageFormat::Exr) return encode_image(frame, options);
   Image display = to_display(frame, output.display);
-  if (background != BackgroundMode::Transparent && display.channels == 4) {
+  if (background != Background::Transparent && display.channels == 4) {
     Image rgb = Image::make(display.width, display.height, 3);
     for (size_t i = 0, n = size_t(display.width) * display.height; i < n; ++i)
       for (size_t c = 0; c < 3; ++c) rgb.pixels[i * 3 + c] = display.pixels[i * 4 + c];

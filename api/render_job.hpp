@@ -8,6 +8,7 @@
 
 #include "core/expected.hpp"
 #include "gpu/context.hpp"
+#include "gpu/validation_scope.hpp"
 #include "image/image.hpp"
 #include "render_request.hpp"
 
@@ -24,20 +25,28 @@ struct RenderResult {
   std::vector<std::string> notes;  // what was done to the inputs, for the log
   std::vector<StageTime> stages;   // where the time went
   std::optional<double> noise_rel_rms;  // quality "reference": the frame's estimated relative RMS noise
+  // What the validation layer (PEM_VALIDATION=1) said about this request's Vulkan calls,
+  // whatever other requests ran on the context at the same time.
+  std::vector<gpu::ValidationMessage> validation;
 };
 
 class RenderSession;
+struct LoadedProbe;
 
 // Paths in `request` must already be resolved (resolve_paths). With a session, probes'
 // lights and stacks, scenes and shadow maps are kept for later requests
-// (render_session.hpp); without one, each call builds them afresh.
+// (render_session.hpp); without one, each call builds them afresh. Both qualities, the
+// PEM render and the reference tracer, go through the session's probe and scene caches.
 Expected<RenderResult> render(RenderSession& session, const RenderRequest& request);
+// With a probe the caller holds (session_probes.hpp: one sent as bytes) instead of
+// request.probe.
+Expected<RenderResult> render(RenderSession& session, const RenderRequest& request, const LoadedProbe& probe);
 Expected<RenderResult> render(gpu::Context& ctx, const RenderRequest& request);
 
 // EXR: the linear frame unchanged, alpha = coverage. PNG: exposure, tone curve and sRGB,
 // 8 or 16 bits; alpha only where the background is transparent, since a viewer would
 // otherwise hide every background pixel.
 Expected<std::vector<uint8_t>> encode_output(const Image& frame, const OutputOptions& output,
-                                             BackgroundMode background);
+                                             Background background);
 
 }  // namespace pem::api

@@ -216,11 +216,11 @@ Expected<RenderRequest> parse_render_request(const json& j, const RequestLimits&
     if (b.is_array()) {
       PEM_TRY(c, vec3(b, ".background"));
       if (c.x < 0 || c.y < 0 || c.z < 0) return field_error(".background", "colour components must be >= 0");
-      r.background = BackgroundMode::Colour;
+      r.background = Background::Colour;
       r.background_colour = {float(c.x), float(c.y), float(c.z)};
     } else {
-      PEM_TRY(m, choice<BackgroundMode>(b, ".background",
-                                        {{"probe", BackgroundMode::Probe}, {"transparent", BackgroundMode::Transparent}}));
+      PEM_TRY(m, choice<Background>(b, ".background",
+                                    {{"probe", Background::Probe}, {"transparent", Background::Transparent}}));
       r.background = m;
     }
   }

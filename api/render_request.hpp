@@ -11,6 +11,7 @@
 
 #include "core/expected.hpp"
 #include "frame/camera.hpp"
+#include "frame/lit_shading_pass.hpp"
 #include "image/display_transform.hpp"
 #include "image/image_io.hpp"
 #include "pem/pem_levels.hpp"
@@ -20,7 +21,9 @@ namespace pem::api {
 
 enum class Quality { Draft, Balanced, High, Reference };
 enum class MaterialOverride { None, Lambert, Mirror };
-enum class BackgroundMode { Probe, Transparent, Colour };
+// A request's background is the frame's own enum (frame/lit_shading_pass.hpp), which the
+// tracer shares; cli/bench_quality_command.cpp still names it BackgroundMode.
+using BackgroundMode = Background;
 // Where VIS_i comes from: each light's soft shadow map, or rays traced into the light's
 // region (reference/region_visibility.hpp), which isolates the shadow maps' share of the
 // error (docs/quality.md, "Error decomposition"). The tracer quality ignores it.
@@ -55,7 +58,7 @@ struct RenderRequest {
   uint32_t visibility_samples = 64;
   MaterialOverride material_override = MaterialOverride::None;
   std::optional<double> glossiness;
-  BackgroundMode background = BackgroundMode::Probe;
+  Background background = Background::Probe;
   std::array<float, 3> background_colour{0, 0, 0};
   OutputOptions output;
 };
@@ -71,5 +74,6 @@ Expected<RenderRequest> parse_render_request_text(const std::string& text, const
 
 // Resolves relative scene and probe paths against `base` ("default" stays as it is).
 RenderRequest resolve_paths(RenderRequest request, const std::filesystem::path& base);
+
 
 }  // namespace pem::api

@@ -20,7 +20,10 @@
 #include "frame/shadow_pass.hpp"
 #include "gpu/context.hpp"
 #include "image/image.hpp"
+#include "image/image_io.hpp"
 #include "lighting/probe_lighting.hpp"
+#include "probe/median_cut.hpp"
+#include "probe/probe_validation.hpp"
 #include "scene/scene.hpp"
 
 namespace pem::api {
@@ -30,6 +33,7 @@ struct SessionOptions {
   size_t lighting_bytes = size_t(512) << 20;
   size_t scene_bytes = size_t(1) << 30;
   size_t shadow_bytes = size_t(1) << 30;
+  size_t light_set_bytes = size_t(16) << 20;
   std::optional<std::filesystem::path> disk_cache;  // the lighting cache's disk tier
 };
 
@@ -39,16 +43,18 @@ struct DeviceScene {
   GpuMesh mesh;  // empty for a scene without triangles
 };
 
-// A probe as decoded and validated, with what validation did to it and the hash of its
-// pixels that keys its lighting.
+// A probe as decoded and validated (session_probes.hpp), with what decoding and
+// validation did to it and the hash of its pixels that keys its lighting.
 struct LoadedProbe {
-  Image image;
-  std::vector<std::string> notes;
+  Image image;                     // validated: RGB, finite, >= 0, width == 2 * height
+  ProbeFileInfo info;              // as decoded: size, luminance statistics, notes
+  ProbeReport report;              // what validation changed
+  std::vector<std::string> notes;  // both of those as lines for the log
   ContentHash pixel_hash;
 };
 
 struct SessionStats {
-  CacheStats probes, lighting, scenes, shadows;
+  CacheStats probes, lighting, scenes, shadows, light_sets;
 };
 
 class RenderSession {
@@ -56,8 +62,11 @@ class RenderSession {
   static Expected<std::unique_ptr<RenderSession>> create(gpu::Context& ctx, const SessionOptions& options = {});
 
   gpu::Context& gpu() const { return *ctx_; }
-  // Keyed by the probe file's path, size and modification time.
+  // Keyed by the probe file's path, size and modification time, or by the caller's key
+  // for a probe given as bytes (session_probes.hpp).
   LruCache<LoadedProbe>& probes() { return probes_; }
+  // A probe's median-cut lights without stacks (probe queries), keyed by pixel hash and cut.
+  LruCache<LightSet>& light_sets() { return light_sets_; }
   LightingCache& lighting() { return *lighting_; }
   // Keyed by the scene file's path, size and modification time (external buffers and
   // images a .gltf names are not checked) and the material override.
@@ -65,7 +74,9 @@ class RenderSession {
   LruCache<ShadowMaps>& shadows() { return shadows_; }
   // Made on first use: its pipeline's compilation is a large part of a small frame.
   Expected<const GBufferPass*> gbuffer_pass();
-  SessionStats stats() const { return {probes_.stats(), lighting_->stats(), scenes_.stats(), shadows_.stats()}; }
+  SessionStats stats() const {
+    return {probes_.stats(), lighting_->stats(), scenes_.stats(), shadows_.stats(), light_sets_.stats()};
+  }
 
  private:
   RenderSession(gpu::Context& ctx, std::unique_ptr<LightingCache> lighting, const SessionOptions& options)
@@ -73,12 +84,14 @@ class RenderSession {
         probes_(options.probe_bytes),
         lighting_(std::move(lighting)),
         scenes_(options.scene_bytes),
-        shadows_(options.shadow_bytes) {}
+        shadows_(options.shadow_bytes),
+        light_sets_(options.light_set_bytes) {}
   gpu::Context* ctx_;
   LruCache<LoadedProbe> probes_;
   std::unique_ptr<LightingCache> lighting_;
   LruCache<DeviceScene> scenes_;
   LruCache<ShadowMaps> shadows_;
+  LruCache<LightSet> light_sets_;
   std::mutex gbuffer_mutex_;
   std::optional<GBufferPass> gbuffer_;
 };

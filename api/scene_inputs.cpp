@@ -7,15 +7,14 @@
 #include <glm/geometric.hpp>
 
 #include "probe/default_sky.hpp"
-#include "probe/probe_validation.hpp"
 #include "scene/default_scene.hpp"
 #include "scene/gltf_import.hpp"
 
 namespace pem::api {
 
-Expected<LoadedProbe> load_probe(const std::string& probe) {
+Expected<DecodedProbe> load_probe(const std::string& probe) {
   if (probe == "default") {
-    LoadedProbe p;
+    DecodedProbe p;
     p.image = make_default_sky();
     p.info.width = p.image.width;
     p.info.height = p.image.height;
@@ -39,15 +38,6 @@ Camera automatic_camera(const Bounds& bounds) {
   const double distance = 1.1 * radius / std::sin(0.5 * yfov * std::numbers::pi / 180.0);
   const glm::dvec3 from = glm::normalize(glm::dvec3(0.55, 0.35, 0.75));
   return Camera{centre + distance * from, centre, {0.0, 1.0, 0.0}, yfov};
-}
-
-Expected<Image> load_valid_probe(const std::string& probe, std::vector<std::string>& notes) {
-  PEM_TRY(loaded, load_probe(probe));
-  for (auto& note : loaded.info.notes) notes.push_back(note);
-  PEM_TRY(valid, validate_probe(std::move(loaded.image), ProbeValidationOptions{}));
-  if (valid.report.negative_clamped > 0)
-    notes.push_back(std::to_string(valid.report.negative_clamped) + " negative probe values clamped to 0");
-  return std::move(valid.image);
 }
 
 Camera view_camera(const std::optional<Camera>& requested, const Scene& scene) {

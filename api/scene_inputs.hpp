@@ -3,7 +3,6 @@
 // camera to use when neither the request nor the scene gives one.
 #include <optional>
 #include <string>
-#include <vector>
 
 #include "core/expected.hpp"
 #include "frame/camera.hpp"
@@ -13,14 +12,10 @@
 namespace pem::api {
 
 // "default" is the built-in procedural sky; anything else a probe file.
-Expected<LoadedProbe> load_probe(const std::string& probe);
+Expected<DecodedProbe> load_probe(const std::string& probe);
 
 // "default" is the built-in scene; anything else a glTF/GLB file.
 Expected<Scene> load_scene(const std::string& scene);
-
-// The probe loaded and validated (rotation is applied to lookups, never by resampling);
-// what was done to it is appended to `notes`.
-Expected<Image> load_valid_probe(const std::string& probe, std::vector<std::string>& notes);
 
 // The request's camera, else the scene's first perspective camera, else automatic_camera.
 Camera view_camera(const std::optional<Camera>& requested, const Scene& scene);

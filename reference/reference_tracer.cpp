@@ -38,8 +38,8 @@ struct RowNoise {
 
 glm::dvec3 background(const Job& job, const Direction& d) {
   const ReferenceShading& s = *job.shading;
-  if (s.background == ReferenceBackground::Probe) return environment_radiance(*job.lighting.environment, d);
-  if (s.background == ReferenceBackground::Colour)
+  if (s.background == Background::Probe) return environment_radiance(*job.lighting.environment, d);
+  if (s.background == Background::Colour)
     return {s.background_colour[0], s.background_colour[1], s.background_colour[2]};
   return glm::dvec3(0.0);
 }

@@ -10,6 +10,7 @@
 #include "core/expected.hpp"
 #include "core/units.hpp"
 #include "frame/camera.hpp"
+#include "frame/lit_shading_pass.hpp"  // Background: one enum for every frame
 #include "image/image.hpp"
 #include "scene/scene.hpp"
 #include "scene/texture_sampler.hpp"
@@ -23,12 +24,10 @@ enum class ReferenceMaterial {
   Uniform,            // the request's "glossiness": albedo × the lobe at that g, opaque, no Fresnel
 };
 
-enum class ReferenceBackground { Probe, Transparent, Colour };
-
 struct ReferenceShading {
   ReferenceMaterial material = ReferenceMaterial::MetallicRoughness;
   Glossiness glossiness{0.0};  // ReferenceMaterial::Uniform only, in [0, 1]
-  ReferenceBackground background = ReferenceBackground::Probe;
+  Background background = Background::Probe;
   std::array<float, 3> background_colour{0, 0, 0};
 };
 

@@ -48,7 +48,7 @@ class RadianceFile : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  pem::Expected<pem::LoadedProbe> read(const Bytes& bytes, const std::string& name = "probe.hdr") {
+  pem::Expected<pem::DecodedProbe> read(const Bytes& bytes, const std::string& name = "probe.hdr") {
     const fs::path path = dir_ / name;
     std::ofstream(path, std::ios::binary)
         .write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
@@ -56,7 +56,7 @@ class RadianceFile : public ::testing::Test {
   }
 
   // Reads a 3 x 2 file holding kFlatPixels and checks every decoded value exactly.
-  pem::LoadedProbe expect_flat_values(const std::string& header) {
+  pem::DecodedProbe expect_flat_values(const std::string& header) {
     auto probe = read(file_of(header + "-Y 2 +X 3\n", kFlatPixels));
     EXPECT_TRUE(probe.ok()) << probe.error().message;
     if (!probe.ok()) return {};
@@ -69,7 +69,7 @@ class RadianceFile : public ::testing::Test {
   fs::path dir_;
 };
 
-bool has_note_containing(const pem::LoadedProbe& probe, const std::string& text) {
+bool has_note_containing(const pem::DecodedProbe& probe, const std::string& text) {
   for (const auto& note : probe.info.notes)
     if (note.find(text) != std::string::npos) return true;
   return false;

@@ -94,7 +94,7 @@ pem::ReferenceShading material(pem::ReferenceMaterial m, double g = 0.0) {
   pem::ReferenceShading s;
   s.material = m;
   s.glossiness = pem::Glossiness{g};
-  s.background = pem::ReferenceBackground::Transparent;
+  s.background = pem::Background::Transparent;
   return s;
 }
 
@@ -179,7 +179,7 @@ TEST(ReferenceTracer, RotationTurnsTheEnvironmentCounterClockwiseSeenFromAbove) 
   // carried it there. The scene is empty: the frame is background only.
   const auto probe = sun_probe({1, 0, 0}, 5.0f);
   pem::ReferenceShading shading;
-  shading.background = pem::ReferenceBackground::Probe;
+  shading.background = pem::Background::Probe;
   const auto camera = basis({{0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 10}, 9);
   const auto turned = render(pem::Scene{}, probe, camera, shading, 2, 1, 90.0);
   const auto still = render(pem::Scene{}, probe, camera, shading, 2, 1, 0.0);
@@ -380,8 +380,7 @@ CyclesCase load_case(const pem::api::RenderRequest& r) {
   c.camera = *pem::make_camera_basis(*r.camera, r.width, r.height);
   c.shading.material = r.material_override == pem::api::MaterialOverride::Mirror ? pem::ReferenceMaterial::Mirror
                                                                                  : pem::ReferenceMaterial::Lambert;
-  c.shading.background = r.background == pem::api::BackgroundMode::Probe ? pem::ReferenceBackground::Probe
-                                                                         : pem::ReferenceBackground::Transparent;
+  c.shading.background = r.background;
   c.rotation = r.probe_rotation_deg;
   return c;
 }

@@ -35,7 +35,7 @@ TEST_F(GpuTest, ExrOutputHoldsTheLinearFrameUnchanged) {
   pem::api::OutputOptions output;
   output.format = pem::ImageFormat::Exr;
   output.display.exposure = 4.0f;  // must not touch EXR
-  auto bytes = pem::api::encode_output(result->frame, output, pem::api::BackgroundMode::Probe);
+  auto bytes = pem::api::encode_output(result->frame, output, pem::Background::Probe);
   ASSERT_TRUE(bytes.ok()) << bytes.error().message;
   auto back = pem::read_probe_memory(*bytes, "exr");
   ASSERT_TRUE(back.ok()) << back.error().message;
@@ -46,7 +46,7 @@ TEST_F(GpuTest, ExrOutputHoldsTheLinearFrameUnchanged) {
 
 TEST_F(GpuTest, TransparentBackgroundGivesZeroRadianceAndZeroAlpha) {
   auto request = small_default();
-  request.background = pem::api::BackgroundMode::Transparent;
+  request.background = pem::Background::Transparent;
   auto result = pem::api::render(gpu(), request);
   ASSERT_TRUE(result.ok());
   for (uint32_t y = 0; y < result->frame.height; ++y)

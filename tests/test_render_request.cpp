@@ -71,11 +71,11 @@ TEST(RenderRequest, ZeroOrFractionalSizeIsRefused) {
 TEST(RenderRequest, BackgroundTakesAModeOrAColour) {
   auto colour = parse_render_request_text(R"({"background": [0.1, 0.2, 0.3]})");
   ASSERT_TRUE(colour.ok());
-  EXPECT_EQ(colour->background, pem::api::BackgroundMode::Colour);
+  EXPECT_EQ(colour->background, pem::Background::Colour);
   EXPECT_FLOAT_EQ(colour->background_colour[2], 0.3f);
   auto transparent = parse_render_request_text(R"({"background": "transparent"})");
   ASSERT_TRUE(transparent.ok());
-  EXPECT_EQ(transparent->background, pem::api::BackgroundMode::Transparent);
+  EXPECT_EQ(transparent->background, pem::Background::Transparent);
 }
 
 TEST(RenderRequest, InvalidJsonIsAnInvalidArgument) {

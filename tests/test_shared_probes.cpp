@@ -38,10 +38,10 @@ void PrintTo(const ListedProbe& probe, std::ostream* os) { *os << probe.file; }
 
 fs::path probe_path(const std::string& file) { return pem::testing::shared_dir() / "assets" / "probes" / file; }
 
-pem::LoadedProbe read_ok(const std::string& file) {
+pem::DecodedProbe read_ok(const std::string& file) {
   auto probe = pem::read_probe(probe_path(file));
   EXPECT_TRUE(probe.ok()) << probe.error().message;
-  return probe.ok() ? std::move(probe).value() : pem::LoadedProbe{};
+  return probe.ok() ? std::move(probe).value() : pem::DecodedProbe{};
 }
 
 class SharedProbe : public ::testing::TestWithParam<ListedProbe> {};
@@ -49,7 +49,7 @@ class SharedProbe : public ::testing::TestWithParam<ListedProbe> {};
 TEST_P(SharedProbe, ReadsWithTheListedSizePeakAndMean) {
   PEM_REQUIRE_SHARED();
   const ListedProbe& listed = GetParam();
-  const pem::LoadedProbe probe = read_ok(listed.file);
+  const pem::DecodedProbe probe = read_ok(listed.file);
   EXPECT_EQ(probe.info.width, listed.width);
   EXPECT_EQ(probe.info.height, listed.height);
   EXPECT_EQ(probe.image.channels, 3u);

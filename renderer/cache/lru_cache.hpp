@@ -62,6 +62,8 @@ class LruCache {
   // build runs without the lock held, so it may use this cache for other keys (not its own).
   Expected<Value> get_or_build(const std::string& key, const BuildFn& build);
 
+  // The value held in memory under `key` (a hit), or null; never builds or reads the disk.
+  Value find(const std::string& key);
   // Whether the key is held in memory; touches neither recency nor counters.
   bool contains(const std::string& key) const;
   CacheStats stats() const;
@@ -91,6 +93,16 @@ class LruCache {
   CacheStats stats_;
   std::string last_disk_error_;
 };
+
+template <class V>
+typename LruCache<V>::Value LruCache<V>::find(const std::string& key) {
+  std::lock_guard lock(mutex_);
+  const auto it = index_.find(key);
+  if (it == index_.end()) return nullptr;
+  ++stats_.hits;
+  order_.splice(order_.begin(), order_, it->second);
+  return it->second->value;
+}
 
 template <class V>
 Expected<typename LruCache<V>::Value> LruCache<V>::get_or_build(const std::string& key, const BuildFn& build) {

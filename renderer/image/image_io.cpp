@@ -156,8 +156,8 @@ Status measure(const Image& rgb, ProbeFileInfo& info) {
 }
 
 // `name` says where the bytes came from in messages; `hint` names the format.
-Expected<LoadedProbe> decode_probe(std::span<const uint8_t> bytes, const std::string& name, std::string_view hint) {
-  LoadedProbe probe;
+Expected<DecodedProbe> decode_probe(std::span<const uint8_t> bytes, const std::string& name, std::string_view hint) {
+  DecodedProbe probe;
   switch (probe_format(bytes, hint)) {
     case ProbeFormat::Hdr: {
       auto rgbe = decode_rgbe(bytes);
@@ -228,12 +228,12 @@ OIIO::ImageSpec make_spec(const Image& image, const EncodeOptions& options) {
 
 }  // namespace
 
-Expected<LoadedProbe> read_probe(const std::filesystem::path& path) {
+Expected<DecodedProbe> read_probe(const std::filesystem::path& path) {
   PEM_TRY(bytes, read_file(path));
   return decode_probe(bytes, path.string(), path.filename().string());
 }
 
-Expected<LoadedProbe> read_probe_memory(std::span<const uint8_t> bytes, const std::string& format_hint) {
+Expected<DecodedProbe> read_probe_memory(std::span<const uint8_t> bytes, const std::string& format_hint) {
   return decode_probe(bytes, "probe in memory (" + (format_hint.empty() ? "no format hint" : format_hint) + ")",
                       format_hint);
 }

@@ -24,7 +24,7 @@ struct ProbeFileInfo {
 // Probes with more texels are refused (LimitExceeded) before their pixels are allocated.
 inline constexpr uint64_t kMaxProbeTexels = uint64_t(16384) * 8192;
 
-struct LoadedProbe {
+struct DecodedProbe {
   Image image;  // 3 channels, linear float
   ProbeFileInfo info;
 };
@@ -34,8 +34,8 @@ struct LoadedProbe {
 // The format comes from the file's magic bytes, else from the extension or hint
 // ("hdr", ".exr", "name.hdr": case-insensitive). Texels that are NaN or infinite are
 // an InvalidArgument error: every integral over the probe would be poisoned by them.
-Expected<LoadedProbe> read_probe(const std::filesystem::path& path);
-Expected<LoadedProbe> read_probe_memory(std::span<const uint8_t> bytes, const std::string& format_hint);
+Expected<DecodedProbe> read_probe(const std::filesystem::path& path);
+Expected<DecodedProbe> read_probe_memory(std::span<const uint8_t> bytes, const std::string& format_hint);
 
 enum class ImageFormat { Png, Exr };
 
