@@ -250,4 +250,24 @@ RenderRequest resolve_paths(RenderRequest request, const std::filesystem::path& 
   return request;
 }
 
+Expected<RenderRequest> resolve_paths_within(RenderRequest request, const std::filesystem::path& base,
+                                             const std::filesystem::path& root) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path inside = fs::weakly_canonical(fs::absolute(root), ec);
+  if (ec) return make_error(ErrorCode::Internal, "cannot resolve the request root " + root.string() + ": " + ec.message());
+  const auto confine = [&](std::string& p, const char* field) -> Status {
+    if (p == "default") return ok_status();
+    const fs::path resolved = fs::weakly_canonical(fs::absolute(base / p), ec);
+    const fs::path relative = resolved.lexically_relative(inside);
+    if (ec || relative.empty() || *relative.begin() == "..")
+      return field_error(std::string(".") + field, "'" + p + "' is outside the directory requests may read");
+    p = resolved.string();
+    return ok_status();
+  };
+  PEM_CHECK(confine(request.scene, "scene"));
+  PEM_CHECK(confine(request.probe, "probe"));
+  return request;
+}
+
 }  // namespace pem::api

@@ -75,5 +75,10 @@ Expected<RenderRequest> parse_render_request_text(const std::string& text, const
 // Resolves relative scene and probe paths against `base` ("default" stays as it is).
 RenderRequest resolve_paths(RenderRequest request, const std::filesystem::path& base);
 
+// The same for requests from outside (the service): each path, normalised and with its
+// symlinks followed, must lie under `root`, else an InvalidArgument naming the field
+// (`scene`, `probe`). The paths come back in that resolved form.
+Expected<RenderRequest> resolve_paths_within(RenderRequest request, const std::filesystem::path& base,
+                                             const std::filesystem::path& root);
 
 }  // namespace pem::api
