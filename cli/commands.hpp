@@ -10,6 +10,8 @@ namespace pem::cli {
 
 using Args = std::vector<std::string>;
 
+// The whole command line after the program's name: the command and its arguments.
+int pemrender_command(const Args& command_line);
 int render_command(const Args& args);
 int devices_command(const Args& args);
 int probe_command(const Args& args);

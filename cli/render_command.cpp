@@ -6,10 +6,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "commands.hpp"
-#include "image/image_io.hpp"
+#include "device.hpp"
 #include "render_job.hpp"
 #include "render_request.hpp"
+#include "shell.hpp"
 
 namespace pem::cli {
 namespace {
@@ -20,37 +20,12 @@ std::string seconds_text(double seconds) {
   return text;
 }
 
-constexpr const char* kRenderHelp =
-    "usage: pemrender render [--request R.json] [--scene F] [--probe F] [--rotation DEG]\n"
-    "                        [--size WxH] [--quality Q] [--lights N] [--samples N]\n"
-    "                        [--visibility shadow_maps|ray_traced] [--visibility-samples N]\n"
-    "                        [--camera px,py,pz,tx,ty,tz] [--yfov D]\n"
-    "                        [--exposure E] [--tonemap linear|aces|neutral]\n"
-    "                        [--bit-depth 8|16] [--half] [--device NAME]\n"
-    "                        -o OUT.png|OUT.exr [-o ...]\n"
+constexpr const char* kRenderFooter =
     "Flags override the request file. With neither scene nor probe it renders the\n"
     "built-in defaults. The output format follows each file's extension. --samples sets\n"
     "the samples per pixel of --quality reference (the CPU path tracer; default 256).\n"
     "--visibility ray_traced replaces the shadow maps by rays traced into each light's\n"
-    "region, --visibility-samples per light and pixel (default 64).\n";
-
-Expected<std::vector<double>> numbers(const std::string& text, size_t count, const std::string& flag) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    try {
-      size_t used = 0;
-      out.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      return make_error(ErrorCode::InvalidArgument, flag + ": '" + item + "' is not a number");
-    }
-  }
-  if (out.size() != count)
-    return make_error(ErrorCode::InvalidArgument, flag + " takes " + std::to_string(count) + " comma-separated numbers");
-  return out;
-}
+    "region, --visibility-samples per light and pixel (default 64).";
 
 Expected<nlohmann::json> read_request_file(const std::string& path) {
   std::ifstream in(path);
@@ -71,97 +46,95 @@ Expected<ImageFormat> format_of(const std::filesystem::path& path) {
   return make_error(ErrorCode::InvalidArgument, "output " + path.string() + ": extension must be .png or .exr");
 }
 
-struct Parsed {
-  nlohmann::json request = nlohmann::json::object();
-  std::vector<std::filesystem::path> outputs;
-  std::string device;
-  bool help = false;
+// The flags as given; numbers stay doubles so that the request parser, the one
+// validator, judges them as it judges the file.
+struct Flags {
+  std::string request_path, device;
+  std::vector<std::string> outputs;
+  std::optional<std::string> scene, probe, quality, visibility, tonemap;
+  std::vector<double> size, camera;
+  std::optional<double> yfov, exposure, lights, rotation, bit_depth, samples, visibility_samples;
+  bool half = false;
 };
 
+void add_flags(CLI::App& app, Flags& f) {
+  app.add_option("--request", f.request_path, "render request JSON (api/render_request.hpp)");
+  app.add_option("--scene", f.scene, "glTF/GLB file, or default");
+  app.add_option("--probe", f.probe, ".hdr/.exr probe, or default");
+  app.add_option("--rotation", f.rotation, "probe rotation, degrees");
+  app.add_option("--size", f.size, "frame size WxH")->delimiter('x')->expected(2);
+  app.add_option("--quality", f.quality, "draft, balanced, high or reference");
+  app.add_option("--lights", f.lights, "lights from the median cut");
+  app.add_option("--samples", f.samples, "samples per pixel of --quality reference");
+  app.add_option("--visibility", f.visibility, "shadow_maps or ray_traced");
+  app.add_option("--visibility-samples", f.visibility_samples, "rays per light and pixel for ray_traced");
+  app.add_option("--camera", f.camera, "px,py,pz,tx,ty,tz")->delimiter(',')->expected(6);
+  app.add_option("--yfov", f.yfov, "vertical field of view, degrees (needs a camera)");
+  app.add_option("--exposure", f.exposure, "PNG exposure");
+  app.add_option("--tonemap", f.tonemap, "PNG tone curve: linear, aces or neutral");
+  app.add_option("--bit-depth", f.bit_depth, "PNG bits: 8 or 16");
+  app.add_flag("--half", f.half, "EXR in half floats");
+  app.add_option("--device", f.device, "Vulkan device name substring (else PEM_DEVICE)");
+  app.add_option("-o,--output", f.outputs, "OUT.png or OUT.exr, once or more")->required();
+  app.footer(kRenderFooter);
+}
+
 // Flags are folded into the request JSON, so one parser checks them and the file alike.
-Expected<Parsed> parse_args(const Args& args) {
-  Parsed p;
+Expected<nlohmann::json> request_json(const Flags& f) {
   nlohmann::json flags = nlohmann::json::object();
-  std::string request_path;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--help" || a == "-h") {
-      p.help = true;
-      return p;
-    }
-    if (a == "--half") {
-      flags["output"]["half"] = true;
-      continue;
-    }
-    if (i + 1 >= args.size()) return make_error(ErrorCode::InvalidArgument, a + " needs a value (see --help)");
-    const std::string& v = args[++i];
-    if (a == "-o" || a == "--output") {
-      p.outputs.emplace_back(v);
-    } else if (a == "--request") {
-      request_path = v;
-    } else if (a == "--scene") {
-      flags["scene"] = v;
-    } else if (a == "--probe") {
-      flags["probe"] = v;
-    } else if (a == "--quality") {
-      flags["quality"] = v;
-    } else if (a == "--visibility") {
-      flags["visibility"] = v;
-    } else if (a == "--tonemap") {
-      flags["output"]["tonemap"] = v;
-    } else if (a == "--device") {
-      p.device = v;
-    } else if (a == "--size") {
-      const auto x = v.find('x');
-      PEM_TRY(wh, numbers(x == std::string::npos ? v : v.substr(0, x) + "," + v.substr(x + 1), 2, "--size"));
-      flags["width"] = wh[0];
-      flags["height"] = wh[1];
-    } else if (a == "--camera") {
-      PEM_TRY(c, numbers(v, 6, "--camera"));
-      flags["camera"]["position"] = {c[0], c[1], c[2]};
-      flags["camera"]["target"] = {c[3], c[4], c[5]};
-    } else if (a == "--yfov" || a == "--exposure" || a == "--lights" || a == "--rotation" || a == "--bit-depth" ||
-               a == "--samples" || a == "--visibility-samples") {
-      PEM_TRY(n, numbers(v, 1, a));
-      if (a == "--yfov") flags["camera"]["yfov_deg"] = n[0];
-      if (a == "--exposure") flags["output"]["exposure"] = n[0];
-      if (a == "--lights") flags["lights"] = n[0];
-      if (a == "--samples") flags["samples"] = n[0];
-      if (a == "--visibility-samples") flags["visibility_samples"] = n[0];
-      if (a == "--rotation") flags["probe_rotation_deg"] = n[0];
-      if (a == "--bit-depth") flags["output"]["bit_depth"] = int(n[0]);
-    } else {
-      return make_error(ErrorCode::InvalidArgument, "unknown option " + a + " (see --help)");
-    }
+  if (f.scene) flags["scene"] = *f.scene;
+  if (f.probe) flags["probe"] = *f.probe;
+  if (f.quality) flags["quality"] = *f.quality;
+  if (f.visibility) flags["visibility"] = *f.visibility;
+  if (f.tonemap) flags["output"]["tonemap"] = *f.tonemap;
+  if (f.half) flags["output"]["half"] = true;
+  if (!f.size.empty()) {
+    flags["width"] = f.size[0];
+    flags["height"] = f.size[1];
   }
-  if (!request_path.empty()) {
-    PEM_TRY(file, read_request_file(request_path));
-    p.request = file;
+  if (!f.camera.empty()) {
+    flags["camera"]["position"] = {f.camera[0], f.camera[1], f.camera[2]};
+    flags["camera"]["target"] = {f.camera[3], f.camera[4], f.camera[5]};
   }
-  if (!p.request.is_object()) return make_error(ErrorCode::InvalidArgument, "the request must be a JSON object");
-  if (flags.contains("camera") && !flags["camera"].contains("position") && !p.request.contains("camera"))
+  if (f.yfov) flags["camera"]["yfov_deg"] = *f.yfov;
+  if (f.exposure) flags["output"]["exposure"] = *f.exposure;
+  if (f.lights) flags["lights"] = *f.lights;
+  if (f.samples) flags["samples"] = *f.samples;
+  if (f.visibility_samples) flags["visibility_samples"] = *f.visibility_samples;
+  if (f.rotation) flags["probe_rotation_deg"] = *f.rotation;
+  if (f.bit_depth) flags["output"]["bit_depth"] = int(*f.bit_depth);
+
+  nlohmann::json request = nlohmann::json::object();
+  if (!f.request_path.empty()) {
+    PEM_TRY(file, read_request_file(f.request_path));
+    request = file;
+  }
+  if (!request.is_object()) return make_error(ErrorCode::InvalidArgument, "the request must be a JSON object");
+  if (flags.contains("camera") && !flags["camera"].contains("position") && !request.contains("camera"))
     return make_error(ErrorCode::InvalidArgument, "--yfov needs a camera: give --camera or a request with one");
-  p.request.merge_patch(flags);
-  if (p.outputs.empty()) return make_error(ErrorCode::InvalidArgument, "no output: give -o OUT.png or -o OUT.exr");
-  return p;
+  request.merge_patch(flags);
+  return request;
+}
+
+void print_validation(const std::vector<gpu::ValidationMessage>& messages) {
+  for (const auto& m : messages)
+    std::fprintf(stderr, "pemrender: Vulkan validation %s: %s\n", m.severity.c_str(), m.text.c_str());
 }
 
 }  // namespace
 
 int render_command(const Args& args) {
-  auto parsed = parse_args(args);
-  if (!parsed.ok()) return fail(parsed.error());
-  if (parsed->help) {
-    std::fputs(kRenderHelp, stdout);
-    return 0;
-  }
-  auto request = api::parse_render_request(parsed->request);
+  CLI::App app{"Render a request to PNG and/or EXR.", "pemrender render"};
+  Flags flags;
+  add_flags(app, flags);
+  if (auto done = parse_command_line(app, args)) return *done;
+  auto json = request_json(flags);
+  if (!json.ok()) return fail(json.error());
+  auto request = api::parse_render_request(*json);
   if (!request.ok()) return fail(request.error());
   const auto resolved = api::resolve_paths(*request, std::filesystem::current_path());
 
-  auto options = gpu::context_options_from_environment();
-  if (!parsed->device.empty()) options.device_filter = parsed->device;
-  auto ctx = gpu::Context::create(options);
+  auto ctx = api::open_device({flags.device, stderr_log()});
   if (!ctx.ok()) return fail(ctx.error());
   std::fprintf(stderr, "pemrender: device %s (%s)\n", (*ctx)->info().name.c_str(), (*ctx)->info().type.c_str());
 
@@ -172,26 +145,27 @@ int render_command(const Args& args) {
   for (const auto& s : result->stages) times += (times.empty() ? "" : ", ") + s.stage + " " + seconds_text(s.seconds);
   if (!times.empty()) std::fprintf(stderr, "pemrender: time: %s\n", times.c_str());
 
-  for (const auto& path : parsed->outputs) {
+  for (const std::filesystem::path path : flags.outputs) {
     auto format = format_of(path);
     if (!format.ok()) return fail(format.error());
     api::OutputOptions output = resolved.output;
     output.format = *format;
     auto bytes = api::encode_output(result->frame, output, resolved.background);
     if (!bytes.ok()) return fail(bytes.error());
-    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-    std::ofstream out(path, std::ios::binary);
-    out.write(reinterpret_cast<const char*>(bytes->data()), std::streamsize(bytes->size()));
-    if (!out) return fail(make_error(ErrorCode::Io, "cannot write " + path.string()));
+    if (auto written = write_bytes(path, *bytes); !written.ok()) return fail(written.error());
     std::fprintf(stderr, "pemrender: wrote %s\n", path.string().c_str());
   }
-  for (const auto& m : (*ctx)->take_validation_messages())
-    std::fprintf(stderr, "pemrender: Vulkan validation %s: %s\n", m.severity.c_str(), m.text.c_str());
+  print_validation(result->validation);
+  print_validation((*ctx)->take_validation_messages());
   return 0;
 }
 
-int devices_command(const Args&) {
-  auto ctx = gpu::Context::create(gpu::context_options_from_environment());
+int devices_command(const Args& args) {
+  CLI::App app{"Show the Vulkan device that would be chosen (PEM_DEVICE, PEM_VALIDATION).", "pemrender devices"};
+  std::string device;
+  app.add_option("--device", device, "Vulkan device name substring (else PEM_DEVICE)");
+  if (auto done = parse_command_line(app, args)) return *done;
+  auto ctx = api::open_device({device, stderr_log()});
   if (!ctx.ok()) return fail(ctx.error());
   const auto& info = (*ctx)->info();
   std::printf("chosen: %s (%s), Vulkan %u.%u, driver %s\n", info.name.c_str(), info.type.c_str(),

@@ -8,7 +8,7 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers
   glslang-tools glslang-dev spirv-tools
   libglm-dev libtinygltf-dev libopenimageio-dev
-  libcpp-httplib-dev nlohmann-json3-dev libgtest-dev libembree-dev
+  libcpp-httplib-dev libcli11-dev nlohmann-json3-dev libgtest-dev libembree-dev
 )
 
 missing=()
