@@ -256,16 +256,31 @@ TEST_F(RadianceFile, GivesAnErrorForAnEmptyFile) {
   EXPECT_EQ(probe.error().code, pem::ErrorCode::InvalidArgument);
 }
 
-TEST_F(RadianceFile, SurvivesRandomPixelData) {
-  // Whatever follows the header, the reader answers with a value or an error.
+TEST_F(RadianceFile, AnswersRandomPixelDataWithAWholeImageOrAnInvalidArgument) {
+  // Whatever follows the header, the reader answers with the image the header promises
+  // (every value finite) or an error saying the data is bad: never a partial read.
   std::mt19937 random(7);
+  int images = 0, errors = 0;
   for (int trial = 0; trial < 300; ++trial) {
     Bytes pixels = {2, 2, 0, 9};
     pixels.resize(random() % 160);
     for (size_t i = trial % 2 ? 4 : 0; i < pixels.size(); ++i) pixels[i] = uint8_t(random());
     const Bytes bytes = file_of(kStandardHeader + "-Y 2 +X 9\n", pixels);
-    (void)pem::read_probe_memory(bytes, "hdr");
+    const auto probe = pem::read_probe_memory(bytes, "hdr");
+    if (probe.ok()) {
+      ++images;
+      EXPECT_EQ(probe->image.width, 9u);
+      EXPECT_EQ(probe->image.height, 2u);
+      ASSERT_EQ(probe->image.pixels.size(), 9u * 2u * 3u);
+      for (float v : probe->image.pixels) EXPECT_TRUE(std::isfinite(v));
+    } else {
+      ++errors;
+      EXPECT_EQ(probe.error().code, pem::ErrorCode::InvalidArgument) << probe.error().message;
+      EXPECT_FALSE(probe.error().message.empty());
+    }
   }
+  EXPECT_GT(images, 0);
+  EXPECT_GT(errors, 0);
 }
 
 TEST(RadianceMemory, ReadsAFormatOnlyFileByItsHint) {
