@@ -216,11 +216,11 @@ Expected<RenderRequest> parse_render_request(const json& j, const RequestLimits&
     if (b.is_array()) {
       PEM_TRY(c, vec3(b, ".background"));
       if (c.x < 0 || c.y < 0 || c.z < 0) return field_error(".background", "colour components must be >= 0");
-      r.background = BackgroundMode::Colour;
+      r.background = Background::Colour;
       r.background_colour = {float(c.x), float(c.y), float(c.z)};
     } else {
-      PEM_TRY(m, choice<BackgroundMode>(b, ".background",
-                                        {{"probe", BackgroundMode::Probe}, {"transparent", BackgroundMode::Transparent}}));
+      PEM_TRY(m, choice<Background>(b, ".background",
+                                    {{"probe", Background::Probe}, {"transparent", Background::Transparent}}));
       r.background = m;
     }
   }
@@ -247,6 +247,26 @@ RenderRequest resolve_paths(RenderRequest request, const std::filesystem::path& 
   };
   resolve(request.scene);
   resolve(request.probe);
+  return request;
+}
+
+Expected<RenderRequest> resolve_paths_within(RenderRequest request, const std::filesystem::path& base,
+                                             const std::filesystem::path& root) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path inside = fs::weakly_canonical(fs::absolute(root), ec);
+  if (ec) return make_error(ErrorCode::Internal, "cannot resolve the request root " + root.string() + ": " + ec.message());
+  const auto confine = [&](std::string& p, const char* field) -> Status {
+    if (p == "default") return ok_status();
+    const fs::path resolved = fs::weakly_canonical(fs::absolute(base / p), ec);
+    const fs::path relative = resolved.lexically_relative(inside);
+    if (ec || relative.empty() || *relative.begin() == "..")
+      return field_error(std::string(".") + field, "'" + p + "' is outside the directory requests may read");
+    p = resolved.string();
+    return ok_status();
+  };
+  PEM_CHECK(confine(request.scene, "scene"));
+  PEM_CHECK(confine(request.probe, "probe"));
   return request;
 }
 

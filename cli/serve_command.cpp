@@ -4,10 +4,9 @@
 
 #include <pthread.h>
 
-#include <CLI/CLI.hpp>
-
-#include "commands.hpp"
+#include "device.hpp"
 #include "service.hpp"
+#include "shell.hpp"
 
 namespace pem::cli {
 namespace {
@@ -25,7 +24,7 @@ void add_options(CLI::App& app, server::ServiceOptions& o, std::string& listen, 
       ->envname("PEMRENDER_CACHE_DIR");
   app.add_option("--token-file", token_file, "bearer tokens, one a line: every /v1 route then needs one")
       ->envname("PEMRENDER_TOKEN_FILE");
-  app.add_option("--device", o.device_filter, "Vulkan device name substring")->envname("PEM_DEVICE");
+  app.add_option("--device", o.device_filter, "Vulkan device name substring (default: PEM_DEVICE, else the best)");
   app.add_option("--queue-length", o.queue_length, "renders that may wait; one more gets 429")
       ->envname("PEMRENDER_QUEUE_LENGTH")->capture_default_str()->check(CLI::Range(size_t(1), size_t(100000)));
   app.add_option("--concurrent-renders", o.concurrent_renders, "renders run at once")
@@ -87,15 +86,7 @@ int serve_command(const Args& args) {
   std::string listen = "127.0.0.1:8080", cache_dir, token_file;
   int64_t deadline_ms = options.deadline.count();
   add_options(app, options, listen, cache_dir, token_file, deadline_ms);
-  std::vector<std::string> reversed(args.rbegin(), args.rend());
-  try {
-    app.parse(reversed);
-  } catch (const CLI::CallForHelp&) {
-    std::fputs(app.help().c_str(), stdout);
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    return fail(make_error(ErrorCode::InvalidArgument, std::string("serve: ") + e.what() + " (see --help)"));
-  }
+  if (auto done = parse_command_line(app, args)) return *done;
   auto address = host_and_port(listen);
   if (!address.ok()) return fail(address.error());
   std::tie(options.host, options.port) = *address;
@@ -111,9 +102,7 @@ int serve_command(const Args& args) {
   sigaddset(&signals, SIGUSR1);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  auto device = gpu::context_options_from_environment();
-  if (!options.device_filter.empty()) device.device_filter = options.device_filter;
-  auto ctx = gpu::Context::create(device);
+  auto ctx = api::open_device({options.device_filter, stderr_log()});
   if (!ctx.ok()) return fail(ctx.error());
   auto service = server::Service::create(**ctx, options);
   if (!service.ok()) return fail(service.error());
