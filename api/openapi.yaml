@@ -139,6 +139,42 @@ paths:
         '401': {$ref: '#/components/responses/Unauthorized'}
         '404': {$ref: '#/components/responses/NotFound'}
         '405': {$ref: '#/components/responses/MethodNotAllowed'}
+  /v1/probes/{id}/lights:
+    parameters:
+      - $ref: '#/components/parameters/Id'
+      - $ref: '#/components/parameters/Lights'
+    get:
+      tags: [probes]
+      operationId: getProbeLights
+      summary: The probe's median-cut lights (the JSON of `pemrender probe info --json --lights N`).
+      responses:
+        '200':
+          description: The probe's figures and its lights.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/ProbeLights'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+  /v1/probes/{id}/partition.png:
+    parameters:
+      - $ref: '#/components/parameters/Id'
+      - $ref: '#/components/parameters/Lights'
+    get:
+      tags: [probes]
+      operationId: getProbePartition
+      summary: The probe tone-mapped, its regions outlined in red and the lights as green crosses.
+      responses:
+        '200':
+          description: The picture.
+          content:
+            image/png:
+              schema: {type: string, contentMediaType: image/png}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '413': {$ref: '#/components/responses/TooLarge'}
   /v1/scenes:
     post:
       tags: [scenes]
@@ -283,6 +319,12 @@ components:
       required: true
       description: A content id (32 hex digits) or `default`.
       schema: {type: string, pattern: '^([0-9a-f]{32}|default)$'}
+    Lights:
+      name: lights
+      in: query
+      required: false
+      description: How many regions the median cut makes (default 16).
+      schema: {type: integer, minimum: 1, default: 16}
     Accept:
       name: Accept
       in: header
@@ -330,6 +372,24 @@ components:
         notes:
           type: array
           items: {type: string}
+    ProbeLights:
+      type: object
+      required: [file, width, height, peak, mean, energy, lights]
+      properties:
+        file: {type: string, description: The probe's id.}
+        width: {type: integer}
+        height: {type: integer}
+        peak: {type: number}
+        mean: {type: number}
+        energy: {$ref: '#/components/schemas/Vec3'}
+        notes:
+          type: array
+          items: {type: string}
+        lights:
+          type: array
+          items:
+            type: object
+            description: A region and its placeholder light (direction, energy, solid angle, bounds).
     Scene:
       type: object
       required: [id, triangles, materials, bounds, extensions_used, warnings]

@@ -19,6 +19,7 @@ Expected<DecodedProbe> load_probe(const std::string& probe) {
     p.info.width = p.image.width;
     p.info.height = p.image.height;
     p.info.notes.push_back("probe: built-in procedural sky with a sun");
+    PEM_CHECK(measure_probe(p.image, p.info));
     return p;
   }
   return read_probe(probe);

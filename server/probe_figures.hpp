@@ -1,10 +1,10 @@
 #pragma once
-// The figures a client sees for a probe: peak and solid-angle-weighted mean luminance
-// (Rec. 709 Y), RGB radiant energy, and the hash of its pixels that keys its PEM stacks.
+// The figures a client sees for a probe: peak and solid-angle-weighted mean luminance,
+// RGB radiant energy, and the hash of its pixels that keys its PEM stacks.
 #include <array>
 #include <string>
 
-#include "image/image.hpp"
+#include "render_session.hpp"
 
 namespace pem::server {
 
@@ -14,6 +14,6 @@ struct ProbeFigures {
   std::string pixel_hash;
 };
 
-ProbeFigures probe_figures(const Image& validated_probe);
+ProbeFigures probe_figures(const api::LoadedProbe& probe);
 
 }  // namespace pem::server

@@ -6,7 +6,7 @@
 
 #include "cache/content_hash.hpp"
 #include "image/image_io.hpp"
-#include "probe/probe_validation.hpp"
+#include "session_probes.hpp"
 #include "probe_figures.hpp"
 #include "upload_folder.hpp"
 
@@ -72,23 +72,18 @@ Expected<StoredProbe> ProbeStore::put(std::span<const uint8_t> bytes, const Serv
     return make_error(ErrorCode::LimitExceeded, std::to_string(decoded.image.width) + "x" +
                                                     std::to_string(decoded.image.height) + " texels exceed the limit of " +
                                                     std::to_string(limits.probe_pixels));
-  ProbeValidationOptions validation;
-  validation.limits.max_width = uint32_t(std::min<uint64_t>(limits.probe_pixels, UINT32_MAX));
-  validation.limits.max_height = validation.limits.max_width;
-  PEM_TRY(valid, validate_probe(std::move(decoded.image), validation));
+  PEM_TRY(loaded, api::make_loaded_probe(std::move(decoded)));
 
   auto record = std::make_shared<ProbeRecord>();
   record->id = id;
-  record->width = valid.image.width;
-  record->height = valid.image.height;
-  const ProbeFigures figures = probe_figures(valid.image);
+  record->width = loaded.image.width;
+  record->height = loaded.image.height;
+  const ProbeFigures figures = probe_figures(loaded);
   record->peak = figures.peak;
   record->mean = figures.mean;
   record->energy = figures.energy;
   record->pixel_hash = figures.pixel_hash;
-  record->notes = decoded.info.notes;
-  if (valid.report.negative_clamped > 0)
-    record->notes.push_back(std::to_string(valid.report.negative_clamped) + " negative probe values clamped to 0");
+  record->notes = loaded.notes;
   record->file = folder_ / (id + extension);
 
   PEM_CHECK(write_file_atomically(record->file, bytes));

@@ -7,7 +7,7 @@
 
 #include <httplib.h>
 
-#include "probe/default_sky.hpp"
+#include "session_probes.hpp"
 #include "probe_figures.hpp"
 #include "problem.hpp"
 #include "routes.hpp"
@@ -17,20 +17,20 @@
 namespace pem::server {
 namespace {
 
-std::shared_ptr<const ProbeRecord> default_probe_record() {
-  const Image sky = make_default_sky();
+Expected<std::shared_ptr<const ProbeRecord>> default_probe_record() {
+  PEM_TRY(sky, api::read_loaded_probe("default"));
   auto r = std::make_shared<ProbeRecord>();
   r->id = "default";
-  r->width = sky.width;
-  r->height = sky.height;
+  r->width = sky.image.width;
+  r->height = sky.image.height;
   const ProbeFigures figures = probe_figures(sky);
   r->peak = figures.peak;
   r->mean = figures.mean;
   r->energy = figures.energy;
   r->pixel_hash = figures.pixel_hash;
-  r->notes = {"probe: built-in procedural sky with a sun"};
+  r->notes = sky.notes;
   r->file = "default";
-  return r;
+  return std::shared_ptr<const ProbeRecord>(std::move(r));
 }
 
 std::shared_ptr<const SceneRecord> default_scene_record() {
@@ -145,7 +145,8 @@ Expected<std::unique_ptr<Service>> Service::create(gpu::Context& gpu, const Serv
     PEM_TRY(auth, BearerAuth::from_file(*options.token_file));
     state->auth = std::move(auth);
   }
-  state->default_probe = default_probe_record();
+  PEM_TRY(default_probe, default_probe_record());
+  state->default_probe = std::move(default_probe);
   state->default_scene = default_scene_record();
 
   service->http_ = std::make_unique<httplib::Server>();

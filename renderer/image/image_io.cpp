@@ -123,9 +123,9 @@ Image to_rgb(FilePixels file, std::vector<std::string>& notes) {
   return rgb;
 }
 
-// Peak and solid-angle-weighted mean luminance over the finite texels. Non-finite texels
-// are kept as read and noted: validate_probe refuses or sanitises them, as the caller asks.
-Status measure(const Image& rgb, ProbeFileInfo& info) {
+}  // namespace
+
+Status measure_probe(const Image& rgb, ProbeFileInfo& info) {
   double peak = 0.0, weighted = 0.0, total_weight = 0.0;
   uint64_t bad = 0;
   uint32_t bad_x = 0, bad_y = 0;
@@ -155,6 +155,8 @@ Status measure(const Image& rgb, ProbeFileInfo& info) {
   return ok_status();
 }
 
+namespace {
+
 // `name` says where the bytes came from in messages; `hint` names the format.
 Expected<DecodedProbe> decode_probe(std::span<const uint8_t> bytes, const std::string& name, std::string_view hint) {
   DecodedProbe probe;
@@ -178,7 +180,7 @@ Expected<DecodedProbe> decode_probe(std::span<const uint8_t> bytes, const std::s
   }
   probe.info.width = probe.image.width;
   probe.info.height = probe.image.height;
-  const Status measured = measure(probe.image, probe.info);
+  const Status measured = measure_probe(probe.image, probe.info);
   if (!measured) return about(name, measured.error());
   return probe;
 }

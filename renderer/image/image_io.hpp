@@ -37,6 +37,10 @@ struct DecodedProbe {
 Expected<DecodedProbe> read_probe(const std::filesystem::path& path);
 Expected<DecodedProbe> read_probe_memory(std::span<const uint8_t> bytes, const std::string& format_hint);
 
+// Peak and solid-angle-weighted mean luminance over the finite texels, into `info`.
+// Non-finite texels are left out and noted: validate_probe refuses or sanitises them.
+Status measure_probe(const Image& rgb, ProbeFileInfo& info);
+
 enum class ImageFormat { Png, Exr };
 
 struct EncodeOptions {
