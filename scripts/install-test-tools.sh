@@ -1,10 +1,17 @@
 #!/usr/bin/env bash
-# Installs the npm tools the tests run (the OpenAPI linter) into .tools/, pinned.
-# Idempotent: does nothing when the pinned versions are present.
+# Installs the npm tools the tests run into .tools/, pinned: the OpenAPI linter, and the
+# Kubernetes schema validator with its YAML parser (tests/deploy: kubectl's client-side
+# validation needs a cluster). Idempotent: does nothing when the pinned versions are present.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 redocly_version=1.34.21
-if [ "$(.tools/node_modules/.bin/redocly --version 2>/dev/null || true)" = "$redocly_version" ]; then
+kubernetes_models_version=5.1.0
+js_yaml_version=4.3.2  # the version @redocly/cli pins, so both share one copy
+installed() {  # name version
+  [ "$(node -p "require('./.tools/node_modules/$1/package.json').version" 2>/dev/null || true)" = "$2" ]
+}
+if [ "$(.tools/node_modules/.bin/redocly --version 2>/dev/null || true)" = "$redocly_version" ] &&
+   installed kubernetes-models "$kubernetes_models_version" && installed js-yaml "$js_yaml_version"; then
   exit 0
 fi
 if ! command -v npm >/dev/null; then
@@ -12,4 +19,5 @@ if ! command -v npm >/dev/null; then
   exit 1
 fi
 mkdir -p .tools
-npm install --prefix .tools --no-audit --no-fund --loglevel=error "@redocly/cli@$redocly_version" >/dev/null
+npm install --prefix .tools --no-audit --no-fund --loglevel=error --save-exact \
+  "@redocly/cli@$redocly_version" "kubernetes-models@$kubernetes_models_version" "js-yaml@$js_yaml_version" >/dev/null

@@ -37,6 +37,8 @@ Problem render_problem(const Error& error) {
 Expected<EncodedRender> run_render(ServiceState& state, const AdmittedRender& admitted) {
   const auto start = std::chrono::steady_clock::now();
   PEM_TRY(result, api::render(*state.session, admitted.request));
+  for (const auto& m : result.validation)
+    state.log.event("vulkan_validation", {{"severity", m.severity}, {"text", m.text}});
   const auto encode_start = std::chrono::steady_clock::now();
   PEM_TRY(bytes, api::encode_output(result.frame, admitted.request.output, admitted.request.background));
   const auto end = std::chrono::steady_clock::now();

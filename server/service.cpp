@@ -1,6 +1,8 @@
 #include "service.hpp"
 
+#include <chrono>
 #include <cstdint>
+#include <thread>
 #include <cstdlib>
 
 #include <sys/socket.h>
@@ -177,10 +179,16 @@ Expected<int> Service::bind() {
 }
 
 Status Service::serve() {
+  serving_ = true;
+  if (state_->draining) {
+    served_ = true;
+    return ok_status();
+  }
   state_->log.event("listening", {{"device", state_->gpu->info().name},
                                   {"concurrent_renders", state_->options.concurrent_renders},
                                   {"queue_length", state_->options.queue_length}});
   const bool clean = http_->listen_after_bind();
+  served_ = true;
   state_->queue->drain();
   state_->log.event("stopped");
   if (!clean && !state_->draining) return make_error(ErrorCode::Io, "the listening socket failed");
@@ -190,6 +198,8 @@ Status Service::serve() {
 void Service::stop() {
   if (state_->draining.exchange(true)) return;
   state_->log.event("draining", {{"queued", state_->queue->depth()}, {"running", state_->queue->running()}});
+  if (!serving_) return;
+  while (!http_->is_running() && !served_) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   http_->stop();
 }
 

@@ -3,6 +3,7 @@
 // lights and PEM stacks, scenes, shadow maps), the uploaded probes and scenes, the render
 // queue and the routes, and runs until stop() (SIGTERM in `serve`), which stops accepting,
 // lets in-flight requests finish and returns.
+#include <atomic>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -39,7 +40,9 @@ class Service {
   std::unique_ptr<ServiceState> state_;
   std::unique_ptr<httplib::Server> http_;
   std::filesystem::path temporary_uploads_;
-  std::vector<std::string> route_names_;  // removed at exit when no --cache-dir is given
+  std::vector<std::string> route_names_;
+  // stop() may come before serve() has started listening: it then waits for that.
+  std::atomic<bool> serving_{false}, served_{false};  // removed at exit when no --cache-dir is given
 };
 
 }  // namespace pem::server

@@ -34,3 +34,4 @@ foreach(check quality_figure_is_a_png_of_the_documented_size pem_build_figure_is
            COMMAND ${PEM_PYTHON3} -m unittest -v test_plot_figures.PlotFigures.test_${check}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
+add_subdirectory(deploy)

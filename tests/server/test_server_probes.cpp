@@ -61,6 +61,43 @@ TEST_F(ServerProbes, TheDefaultProbeIsServedUnderItsName) {
   EXPECT_GT(body_json(r)["peak"].get<double>(), 0.0);
 }
 
+TEST_F(ServerProbes, LightsAreTheMedianCutOfTheProbe) {
+  const std::string id = body_json(client().Post("/v1/probes", small_probe_exr(), "image/x-exr"))["id"];
+  auto r = client().Get("/v1/probes/" + id + "/lights?lights=4");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  const auto j = body_json(r);
+  EXPECT_EQ(j["file"], id);
+  ASSERT_EQ(j["lights"].size(), 4u);
+  double energy = 0.0;
+  for (const auto& light : j["lights"]) energy += light["energy"][1].get<double>();
+  EXPECT_NEAR(energy, j["energy"][1].get<double>(), 1e-6 * energy);
+}
+
+TEST_F(ServerProbes, APartitionPictureIsAPngOfTheProbesSize) {
+  auto r = client().Get("/v1/probes/default/partition.png?lights=8");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(r->get_header_value("Content-Type"), "image/png");
+  ASSERT_GT(r->body.size(), 24u);
+  const auto* b = reinterpret_cast<const uint8_t*>(r->body.data());
+  const uint32_t width = (uint32_t(b[16]) << 24) | (uint32_t(b[17]) << 16) | (uint32_t(b[18]) << 8) | b[19];
+  EXPECT_EQ(width, body_json(client().Get("/v1/probes/default"))["width"].get<uint32_t>());
+}
+
+TEST_F(ServerProbes, ALightCountThatIsNoNumberIs400) {
+  auto r = client().Get("/v1/probes/default/lights?lights=many");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 400);
+  EXPECT_EQ(body_json(r)["field"], "lights");
+}
+
+TEST_F(ServerProbes, MoreLightsThanTheLimitIs413) {
+  auto r = client().Get("/v1/probes/default/lights?lights=100000");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 413);
+}
+
 TEST_F(ServerProbes, DeleteForgetsTheProbe) {
   const std::string id = body_json(client().Post("/v1/probes", small_probe_exr(), "image/x-exr"))["id"];
   auto deleted = client().Delete("/v1/probes/" + id);
@@ -142,9 +179,10 @@ TEST_F(ServerProbeLimits, AProbeWithMoreTexelsThanTheLimitIs413) {
 
 TEST_F(ServerProbeLimits, ABodyOverTheLimitIs413) {
   server::ServiceOptions options;
-  options.limits.body_bytes = 1000;
+  const std::string probe = small_probe_exr();
+  options.limits.body_bytes = probe.size() - 1;
   start(options);
-  auto r = client().Post("/v1/probes", small_probe_exr(), "image/x-exr");
+  auto r = client().Post("/v1/probes", probe, "image/x-exr");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 413);
   EXPECT_EQ(r->get_header_value("Content-Type"), "application/problem+json");
