@@ -24,6 +24,7 @@
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
+#include "device.hpp"
 #include "gpu/context.hpp"
 #include "image/image_io.hpp"
 #include "pem/pem_build.hpp"
@@ -33,6 +34,11 @@
 #include "probe/median_cut.hpp"
 
 namespace {
+
+void stderr_log(pem::LogLevel, std::string_view text) {
+  std::fprintf(stderr, "bench_pem: %%.*s\n", int(text.size()), text.data());
+}
+
 
 constexpr double kPi = std::numbers::pi;
 
@@ -467,7 +473,7 @@ pem::Image sampled_level(const std::vector<pem::Image>& mips, const pem::PemLeve
 // prefilter reaches at 16..1024 samples per texel, per pyramid level, against the exact
 // level (N = 1): the figures for comparing with a sampling peer at equal error.
 int run_peer(const pem::Image& probe) {
-  auto ctx = pem::gpu::Context::create(pem::gpu::context_options_from_environment());
+  auto ctx = pem::api::open_device({"", stderr_log});
   if (!ctx.ok()) return 1;
   std::printf("# probe %ux%u, base 256\n", probe.width, probe.height);
   const auto timed = [&](uint32_t n, pem::PemFilter f) {
@@ -518,7 +524,7 @@ int run_peer(const pem::Image& probe) {
 // Energy of each level summed over the stacks, GPU fast and exact (and the CPU exact
 // levels 3 and 5 of one stack with --cpu), against the probe's: a quick consistency check.
 int run_diag(uint32_t width, uint32_t n, bool cpu) {
-  auto ctx = pem::gpu::Context::create(pem::gpu::context_options_from_environment());
+  auto ctx = pem::api::open_device({"", stderr_log});
   if (!ctx.ok()) return 1;
   const pem::Image probe = synthetic_sky(width);
   const auto lights = lights_for(probe, n);
@@ -556,7 +562,7 @@ int run_diag(uint32_t width, uint32_t n, bool cpu) {
 // 512 x 256 probe, base 256): fast keeps it exactly; exact samples the lobe integral at texel
 // centres, whose midpoint sum is high for a point near a pole at the coarse levels.
 int run_pole() {
-  auto ctx = pem::gpu::Context::create(pem::gpu::context_options_from_environment());
+  auto ctx = pem::api::open_device({"", stderr_log});
   if (!ctx.ok()) return 1;
   std::printf("# single texel, probe 512x256, base 256: level energy / texel energy - 1, per level\n");
   for (uint32_t row : {0u, 2u, 7u, 14u, 21u, 28u, 43u, 64u, 128u}) {
@@ -623,7 +629,7 @@ int write_bench_json(const std::vector<BenchPoint>& points, const std::string& d
 }
 
 int run_bench(double budget, const std::string& probe_file, const std::string& json_file) {
-  auto ctx = pem::gpu::Context::create(pem::gpu::context_options_from_environment());
+  auto ctx = pem::api::open_device({"", stderr_log});
   if (!ctx.ok()) {
     std::fprintf(stderr, "no Vulkan context: %s\n", ctx.error().message.c_str());
     return 1;

@@ -7,7 +7,9 @@
 
 #include "decomposition.hpp"
 #include "decomposition_report.hpp"
+#include "device.hpp"
 #include "gpu/context.hpp"
+#include "gpu/validation_scope.hpp"
 #include "quality_case.hpp"
 #include "quality_options.hpp"
 #include "quality_point.hpp"
@@ -36,9 +38,11 @@ struct FirstFailure {
   }
 };
 
-// Validation messages are bugs: printed, and the run fails with an internal error.
-Status check_validation(gpu::Context& ctx) {
-  const auto messages = ctx.take_validation_messages();
+// Validation messages are bugs: printed, and the run fails with an internal error. Each
+// render's messages reach the run's scope; what no scope took is the context's.
+Status check_validation(gpu::Context& ctx, gpu::ValidationScope& scope) {
+  auto messages = scope.take();
+  for (auto& m : ctx.take_validation_messages()) messages.push_back(std::move(m));
   for (const auto& m : messages)
     std::fprintf(stderr, "bench_quality: Vulkan validation %s: %s\n", m.severity.c_str(), m.text.c_str());
   if (messages.empty()) return ok_status();
@@ -46,6 +50,7 @@ Status check_validation(gpu::Context& ctx) {
 }
 
 int run_sweep(gpu::Context& ctx, const QualityOptions& options, const std::vector<Case>& cases) {
+  gpu::ValidationScope validation;
   Results results;
   results.info = current_run_info(ctx);
   results.sweep = options.sweep.name;
@@ -68,7 +73,7 @@ int run_sweep(gpu::Context& ctx, const QualityOptions& options, const std::vecto
     // Written after every case, so a long sweep that is stopped keeps what it measured.
     if (auto written = write_results(results, options.out); !written.ok()) return fail(written.error());
   }
-  if (auto checked = check_validation(ctx); !checked.ok()) return fail(checked.error());
+  if (auto checked = check_validation(ctx, validation); !checked.ok()) return fail(checked.error());
   std::fprintf(stderr, "bench_quality: wrote %s/quality.json, quality.md\n", options.out.string().c_str());
   if (first.failed) {
     first.error.message = "some points failed (see quality.md); first: " + first.error.message;
@@ -78,6 +83,7 @@ int run_sweep(gpu::Context& ctx, const QualityOptions& options, const std::vecto
 }
 
 int run_decomposition(gpu::Context& ctx, const QualityOptions& options, const std::vector<Case>& cases) {
+  gpu::ValidationScope validation;
   const RunInfo info = current_run_info(ctx);
   std::vector<Decomposition> rows;
   FirstFailure first;
@@ -96,7 +102,7 @@ int run_decomposition(gpu::Context& ctx, const QualityOptions& options, const st
     if (auto written = write_decomposition(info, rows, options.decomposition, options.out); !written.ok())
       return fail(written.error());
   }
-  if (auto checked = check_validation(ctx); !checked.ok()) return fail(checked.error());
+  if (auto checked = check_validation(ctx, validation); !checked.ok()) return fail(checked.error());
   std::fprintf(stderr, "bench_quality: wrote %s/decomposition.json, decomposition.md\n", options.out.string().c_str());
   if (first.failed) {
     first.error.message = "some renders failed (see decomposition.md); first: " + first.error.message;
@@ -117,9 +123,9 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(options.out, ec);
   if (ec) return fail(make_error(ErrorCode::Io, "cannot create " + options.out.string() + ": " + ec.message()));
 
-  auto ctx_options = gpu::context_options_from_environment();
-  if (!options.device.empty()) ctx_options.device_filter = options.device;
-  auto ctx = gpu::Context::create(ctx_options);
+  auto ctx = api::open_device({options.device, [](LogLevel, std::string_view text) {
+                                 std::fprintf(stderr, "bench_quality: %.*s\n", int(text.size()), text.data());
+                               }});
   if (!ctx.ok()) return fail(ctx.error());
   std::fprintf(stderr, "bench_quality: device %s (%s)\n", (*ctx)->info().name.c_str(), (*ctx)->info().type.c_str());
   return options.decompose ? run_decomposition(**ctx, options, *cases) : run_sweep(**ctx, options, *cases);

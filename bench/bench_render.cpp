@@ -15,12 +15,18 @@
 #include <string>
 #include <vector>
 
+#include "device.hpp"
 #include "gpu/context.hpp"
 #include "render_job.hpp"
 #include "render_request.hpp"
 #include "render_session.hpp"
 
 namespace {
+
+void stderr_log(pem::LogLevel, std::string_view text) {
+  std::fprintf(stderr, "bench_render: %%.*s\n", int(text.size()), text.data());
+}
+
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -53,7 +59,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  auto ctx = pem::gpu::Context::create(pem::gpu::context_options_from_environment());
+  auto ctx = pem::api::open_device({"", stderr_log});
   if (!ctx.ok()) {
     std::fprintf(stderr, "bench_render: %s\n", ctx.error().message.c_str());
     return 1;

@@ -356,9 +356,8 @@ class ReferenceTracerAgainstCycles : public ::testing::TestWithParam<std::string
 // on two shared cores.
 constexpr uint32_t kCaseSamples = 1024;
 
-// The case as Blender rendered it, where that departs from the conventions in two known
-// ways: a primitive without a material gets Cycles' default surface, grey 0.8 diffuse (not
-// glTF's white default material), and 8-bit sRGB textures are decoded after filtering.
+// The case as the conventions define it: the Cycles images decode each sRGB texel before
+// filtering and give primitives without a material glTF's white default, as the tracer does.
 struct CyclesCase {
   pem::Scene scene;
   pem::Image probe;
@@ -372,8 +371,6 @@ CyclesCase load_case(const pem::api::RenderRequest& r) {
   auto scene = pem::import_gltf(r.scene);
   EXPECT_TRUE(scene.ok()) << scene.error().message;
   c.scene = std::move(*scene);
-  for (pem::Material& m : c.scene.materials)
-    if (m.name == "glTF default material") m.base_color_factor = glm::vec4(0.8f, 0.8f, 0.8f, 1.0f);
   auto probe = pem::read_probe(r.probe);
   EXPECT_TRUE(probe.ok()) << probe.error().message;
   c.probe = std::move(probe->image);
@@ -446,7 +443,6 @@ TEST_P(ReferenceTracerAgainstCycles, MatchesTheCyclesImageWithinItsNoise) {
   const CyclesCase cycles = load_case(pem::api::resolve_paths(*request, shared));
   pem::ReferenceOptions options;
   options.samples = kCaseSamples;
-  options.srgb_decode = pem::SrgbDecode::AfterFiltering;
   auto traced = pem::render_reference(cycles.scene, cycles.probe, pem::Degrees{cycles.rotation}, cycles.camera,
                                  cycles.shading, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
