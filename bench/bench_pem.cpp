@@ -36,7 +36,7 @@
 namespace {
 
 void stderr_log(pem::LogLevel, std::string_view text) {
-  std::fprintf(stderr, "bench_pem: %%.*s\n", int(text.size()), text.data());
+  std::fprintf(stderr, "bench_pem: %.*s\n", int(text.size()), text.data());
 }
 
 
