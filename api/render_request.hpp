@@ -11,7 +11,7 @@
 
 #include "core/expected.hpp"
 #include "frame/camera.hpp"
-#include "frame/lit_shading_pass.hpp"
+#include "core/background.hpp"
 #include "image/display_transform.hpp"
 #include "image/image_io.hpp"
 #include "pem/pem_levels.hpp"
@@ -21,9 +21,6 @@ namespace pem::api {
 
 enum class Quality { Draft, Balanced, High, Reference };
 enum class MaterialOverride { None, Lambert, Mirror };
-// A request's background is the frame's own enum (frame/lit_shading_pass.hpp), which the
-// tracer shares; cli/bench_quality_command.cpp still names it BackgroundMode.
-using BackgroundMode = Background;
 // Where VIS_i comes from: each light's soft shadow map, or rays traced into the light's
 // region (reference/region_visibility.hpp), which isolates the shadow maps' share of the
 // error (docs/quality.md, "Error decomposition"). The tracer quality ignores it.

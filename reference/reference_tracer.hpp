@@ -10,7 +10,7 @@
 #include "core/expected.hpp"
 #include "core/units.hpp"
 #include "frame/camera.hpp"
-#include "frame/lit_shading_pass.hpp"  // Background: one enum for every frame
+#include "core/background.hpp"
 #include "image/image.hpp"
 #include "scene/scene.hpp"
 #include "scene/texture_sampler.hpp"

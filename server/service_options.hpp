@@ -39,7 +39,9 @@ struct ServiceOptions {
   ServiceLimits limits;
   CacheBudgets budgets;
   size_t queue_length = 16;     // renders waiting to start; one more gets 429
-  size_t concurrent_renders = 1;
+  // Two overlap one render's CPU-side steps (readback, encode) with another's device work:
+  // +10 % renders per second over one on lavapipe (docs/performance.md, "The service under load").
+  size_t concurrent_renders = 2;
   std::chrono::milliseconds deadline{60000};  // a render not started by then gets 503
   size_t http_threads = 32;
   // The lighting cache's disk tier; uploaded probes and scenes are kept beside it, so a

@@ -4,10 +4,11 @@
 // the row's texel solid angle.
 layout(local_size_x = 256) in;
 #include "equirect.glsl"
+#include "probe_energy_params.glsl"
 
 layout(std430, binding = 0) readonly buffer Probe { float probe[]; };
 layout(std430, binding = 1) writeonly buffer Rows { vec4 rows[]; };
-layout(push_constant) uniform Params { uint width; uint height; } params;
+layout(push_constant) uniform ProbeEnergyRowsPush { ProbeEnergyRowsParams params; };
 
 shared vec3 partial[256];
 

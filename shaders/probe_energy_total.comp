@@ -1,10 +1,13 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 // Pass 2 of the probe energy: one workgroup sums the weighted row sums.
 layout(local_size_x = 256) in;
 
 layout(std430, binding = 0) readonly buffer Rows { vec4 rows[]; };
 layout(std430, binding = 1) writeonly buffer Total { vec4 total; };
-layout(push_constant) uniform Params { uint row_count; } params;
+#include "probe_energy_params.glsl"
+
+layout(push_constant) uniform ProbeEnergyTotalPush { ProbeEnergyTotalParams params; };
 
 shared vec3 partial[256];
 

@@ -1,7 +1,8 @@
 -- wrk script for POST /v1/renders: every request is a new view (an orbit step) of one
 -- scene under one probe, so the result cache never answers and the PEM stacks, scene and
 -- shadow maps are reused, as for a client walking around a model.
--- Environment: PEM_SCENE, PEM_PROBE (ids), PEM_SIZE, PEM_QUALITY, PEM_CENTRE "x,y,z", PEM_DISTANCE.
+-- Environment: PEM_SCENE, PEM_PROBE (ids), PEM_SIZE, PEM_QUALITY, PEM_CENTRE "x,y,z", PEM_DISTANCE,
+-- PEM_RUN (a number per run, so one run never repeats another's views).
 local threads = {}
 local next_id = 0
 
@@ -22,12 +23,13 @@ function init(args)
   cx, cy, cz = c:match("([^,]+),([^,]+),([^,]+)")
   cx, cy, cz = tonumber(cx), tonumber(cy), tonumber(cz)
   distance = tonumber(os.getenv("PEM_DISTANCE") or "5")
+  run = tonumber(os.getenv("PEM_RUN") or "0")
 end
 
 request = function()
   counter = counter + 1
   -- Threads interleave their steps, so no two requests repeat a view.
-  local step = counter * 64 + id
+  local step = (run * 1000000 + counter) * 64 + id
   local angle = step * 0.000731
   local body = string.format(
     '{"scene":"%s","probe":"%s","width":%d,"height":%d,"quality":"%s",' ..

@@ -19,6 +19,7 @@ command -v wrk >/dev/null || { echo "wrk is missing (apt-get install wrk)" >&2; 
 
 peak_rss_mib() { awk '/VmHWM/ {printf "%.0f", $2 / 1024}' "/proc/$1/status"; }
 
+run=0
 for r in $renderers; do
   "$build/cli/pemrender" serve --listen "127.0.0.1:$port" --concurrent-renders "$r" --queue-length 64 \
     --deadline-ms 120000 >/dev/null 2>/tmp/pem-load-server.log &
@@ -44,10 +45,12 @@ print(",".join(f"{v:.6f}" for v in c), f"{1.1 * r / math.sin(math.radians(20)):.
       -d "{\"scene\":\"$scene\",\"probe\":\"$probe\",\"width\":$size,\"height\":$size}" "http://127.0.0.1:$port/v1/renders"
     for c in $concurrencies; do
       threads=$(( c < 2 ? 1 : 2 ))
-      result=$(PEM_SCENE=$scene PEM_PROBE=$probe PEM_SIZE=$size PEM_CENTRE=$centre PEM_DISTANCE=$distance \
+      run=$((run + 1))
+      result=$(PEM_RUN=$run PEM_SCENE=$scene PEM_PROBE=$probe PEM_SIZE=$size PEM_CENTRE=$centre PEM_DISTANCE=$distance \
         wrk -t "$threads" -c "$c" -d "${duration}s" --timeout 120s -s bench/load/renders.lua \
         "http://127.0.0.1:$port/v1/renders" | sed -n 's/^RESULT //p')
-      echo "{\"renderers\":$r,\"size\":$size,\"concurrency\":$c,\"peak_rss_mib\":$(peak_rss_mib $server),\"wrk\":$result}"
+      served=$(curl -sf "http://127.0.0.1:$port/metrics" | awk '/^pemrender_cache_hits_total\{cache="results"\}/ {print $2}')
+      echo "{\"renderers\":$r,\"result_cache_hits_so_far\":${served:-0},\"size\":$size,\"concurrency\":$c,\"peak_rss_mib\":$(peak_rss_mib $server),\"wrk\":$result}"
     done
   done
   kill -TERM $server

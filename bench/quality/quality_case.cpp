@@ -39,7 +39,7 @@ Expected<Case> load_case(const fs::path& file) {
                           std::to_string(ref->width) + "x" + std::to_string(ref->height) + " but the case renders " +
                           std::to_string(parsed->width) + "x" + std::to_string(parsed->height));
   c.reference = std::move(*ref);
-  c.mask = parsed->background == api::BackgroundMode::Probe ? api::CompareMask::All : api::CompareMask::Covered;
+  c.mask = parsed->background == Background::Probe ? api::CompareMask::All : api::CompareMask::Covered;
   c.lambert = parsed->material_override == api::MaterialOverride::Lambert;
   // ROOT/reference/cases/x.json: the scene and probe paths are relative to ROOT.
   c.base = fs::absolute(file).parent_path().parent_path().parent_path();

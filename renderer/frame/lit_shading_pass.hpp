@@ -4,6 +4,7 @@
 #include <array>
 #include <vector>
 
+#include "core/background.hpp"
 #include "core/expected.hpp"
 #include "core/units.hpp"
 #include "frame/camera.hpp"
@@ -14,8 +15,6 @@
 #include "lighting/probe_lighting.hpp"
 
 namespace pem {
-
-enum class Background { Probe, Transparent, Colour };
 
 struct ShadingOptions {
   // BaseColour (the overrides): albedo x the term at `glossiness`. MetallicRoughness: the

@@ -7,6 +7,7 @@
 #include "gpu/buffer.hpp"
 #include "gpu/compute_kernel.hpp"
 #include "probe/equirect.hpp"
+#include "probe/probe_energy_params.hpp"
 #include "shaders/probe_energy_rows.comp.h"
 #include "shaders/probe_energy_total.comp.h"
 
@@ -28,15 +29,11 @@ RadiantEnergy probe_energy_cpu(const Image& probe) {
 Expected<RadiantEnergy> probe_energy_gpu(gpu::Context& ctx, const Image& probe) {
   if (probe.empty() || probe.channels != 3)
     return make_error(ErrorCode::InvalidArgument, "probe energy needs a non-empty RGB image");
-  struct RowParams {
-    uint32_t width, height;
-  } row_params{probe.width, probe.height};
-  struct TotalParams {
-    uint32_t row_count;
-  } total_params{probe.height};
+  const ProbeEnergyRowsParams row_params{probe.width, probe.height};
+  const ProbeEnergyTotalParams total_params{probe.height};
 
-  PEM_TRY(rows_kernel, ctx.kernel(probe_energy_rows_comp, 2, sizeof(RowParams)));
-  PEM_TRY(total_kernel, ctx.kernel(probe_energy_total_comp, 2, sizeof(TotalParams)));
+  PEM_TRY(rows_kernel, ctx.kernel(probe_energy_rows_comp, 2, sizeof(ProbeEnergyRowsParams)));
+  PEM_TRY(total_kernel, ctx.kernel(probe_energy_total_comp, 2, sizeof(ProbeEnergyTotalParams)));
   PEM_TRY(texels, gpu::upload_buffer(ctx, std::span<const float>(probe.pixels)));
   PEM_TRY(rows, gpu::Buffer::create(ctx, probe.height * 4 * sizeof(float)));
   PEM_TRY(total, gpu::Buffer::create(ctx, 4 * sizeof(float)));
