@@ -7,7 +7,7 @@
 #include "cache/content_hash.hpp"
 #include "image/image_io.hpp"
 #include "session_probes.hpp"
-#include "probe_figures.hpp"
+#include "probe/probe_energy.hpp"
 #include "upload_folder.hpp"
 
 namespace pem::server {
@@ -42,22 +42,33 @@ std::shared_ptr<const ProbeRecord> from_json(const nlohmann::json& j, const std:
 
 }  // namespace
 
+std::shared_ptr<ProbeRecord> make_probe_record(const std::string& id, const api::LoadedProbe& probe,
+                                               const std::filesystem::path& file) {
+  auto r = std::make_shared<ProbeRecord>();
+  r->id = id;
+  r->width = probe.image.width;
+  r->height = probe.image.height;
+  r->peak = probe.info.peak_luminance;
+  r->mean = probe.info.mean_luminance;
+  const RadiantEnergy energy = probe_energy_cpu(probe.image);
+  r->energy = {energy.x, energy.y, energy.z};
+  r->pixel_hash = probe.pixel_hash.hex();
+  r->notes = probe.notes;
+  r->file = file;
+  return r;
+}
+
 Expected<std::unique_ptr<ProbeStore>> ProbeStore::open(const std::filesystem::path& folder) {
   std::error_code ec;
   std::filesystem::create_directories(folder, ec);
   if (ec) return make_error(ErrorCode::Io, "cannot create " + folder.string() + ": " + ec.message());
   std::unique_ptr<ProbeStore> store(new ProbeStore(folder));
-  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
-    const auto& path = entry.path();
-    if (path.extension() != ".json" || !is_content_id(path.stem().string())) continue;
-    auto text = read_text_file(path);
-    if (!text.ok()) continue;
+  for (const auto& [id, json] : read_records(folder)) {
     try {
-      auto record = from_json(nlohmann::json::parse(*text), folder);
-      if (record->id == path.stem().string() && std::filesystem::is_regular_file(record->file))
-        store->records_[record->id] = std::move(record);
+      auto record = from_json(json, folder);
+      if (std::filesystem::is_regular_file(record->file)) store->records_[id] = std::move(record);
     } catch (const std::exception&) {
-      // A record that does not parse is skipped: its probe is uploaded again when needed.
+      // A record missing a field is skipped like one that does not parse.
     }
   }
   return store;
@@ -74,22 +85,10 @@ Expected<StoredProbe> ProbeStore::put(std::span<const uint8_t> bytes, const Serv
                                                     std::to_string(limits.probe_pixels));
   PEM_TRY(loaded, api::make_loaded_probe(std::move(decoded)));
 
-  auto record = std::make_shared<ProbeRecord>();
-  record->id = id;
-  record->width = loaded.image.width;
-  record->height = loaded.image.height;
-  const ProbeFigures figures = probe_figures(loaded);
-  record->peak = figures.peak;
-  record->mean = figures.mean;
-  record->energy = figures.energy;
-  record->pixel_hash = figures.pixel_hash;
-  record->notes = loaded.notes;
-  record->file = folder_ / (id + extension);
+  auto record = make_probe_record(id, loaded, folder_ / (id + extension));
 
   PEM_CHECK(write_file_atomically(record->file, bytes));
-  const std::string meta = to_json(*record).dump();
-  PEM_CHECK(write_file_atomically(folder_ / (id + ".json"),
-                                  std::span(reinterpret_cast<const uint8_t*>(meta.data()), meta.size())));
+  PEM_CHECK(write_record(folder_, id, to_json(*record)));
   std::lock_guard lock(mutex_);
   const auto [it, inserted] = records_.emplace(id, std::move(record));
   return StoredProbe{it->second, inserted};

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/expected.hpp"
+#include "render_session.hpp"
 #include "service_options.hpp"
 
 namespace pem::server {
@@ -26,6 +27,10 @@ struct ProbeRecord {
   std::string pixel_hash;             // of the validated pixels: what keys its PEM stacks
   std::filesystem::path file;         // where the service keeps its bytes
 };
+
+// The record of a decoded, validated probe kept at `file`.
+std::shared_ptr<ProbeRecord> make_probe_record(const std::string& id, const api::LoadedProbe& probe,
+                                               const std::filesystem::path& file);
 
 struct StoredProbe {
   std::shared_ptr<const ProbeRecord> record;

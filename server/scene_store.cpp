@@ -101,21 +101,15 @@ Expected<std::unique_ptr<SceneStore>> SceneStore::open(const std::filesystem::pa
   std::filesystem::create_directories(folder, ec);
   if (ec) return make_error(ErrorCode::Io, "cannot create " + folder.string() + ": " + ec.message());
   std::unique_ptr<SceneStore> store(new SceneStore(folder));
-  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
-    const auto& path = entry.path();
-    if (path.filename().string().rfind(".staging-", 0) == 0) {
-      std::filesystem::remove_all(path, ec);  // left by an upload that did not finish
-      continue;
-    }
-    if (path.extension() != ".json" || !is_content_id(path.stem().string())) continue;
-    auto text = read_text_file(path);
-    if (!text.ok()) continue;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec))
+    if (entry.path().filename().string().rfind(".staging-", 0) == 0)
+      std::filesystem::remove_all(entry.path(), ec);  // left by an upload that did not finish
+  for (const auto& [id, json] : read_records(folder)) {
     try {
-      auto record = from_json(nlohmann::json::parse(*text), folder);
-      if (record->id == path.stem().string() && std::filesystem::is_regular_file(record->file))
-        store->records_[record->id] = std::move(record);
+      auto record = from_json(json, folder);
+      if (std::filesystem::is_regular_file(record->file)) store->records_[id] = std::move(record);
     } catch (const std::exception&) {
-      // A record that does not parse is skipped: its scene is uploaded again when needed.
+      // A record missing a field is skipped like one that does not parse.
     }
   }
   return store;
@@ -166,9 +160,7 @@ Expected<StoredScene> SceneStore::put(const std::vector<ScenePart>& parts, const
     return make_error(ErrorCode::Io, "cannot move the scene into " + final_folder.string());
   }
   if (ec) cleanup();  // another upload of the same bytes got there first
-  const std::string meta = to_json(*record).dump();
-  PEM_CHECK(write_file_atomically(folder_ / (id + ".json"),
-                                  std::span(reinterpret_cast<const uint8_t*>(meta.data()), meta.size())));
+  PEM_CHECK(write_record(folder_, id, to_json(*record)));
   std::lock_guard lock(mutex_);
   const auto [it, inserted] = records_.emplace(id, std::move(record));
   return StoredScene{it->second, inserted};

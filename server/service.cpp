@@ -10,7 +10,6 @@
 #include <httplib.h>
 
 #include "session_probes.hpp"
-#include "probe_figures.hpp"
 #include "problem.hpp"
 #include "routes.hpp"
 #include "scene/default_scene.hpp"
@@ -21,17 +20,7 @@ namespace {
 
 Expected<std::shared_ptr<const ProbeRecord>> default_probe_record() {
   PEM_TRY(sky, api::read_loaded_probe("default"));
-  auto r = std::make_shared<ProbeRecord>();
-  r->id = "default";
-  r->width = sky.image.width;
-  r->height = sky.image.height;
-  const ProbeFigures figures = probe_figures(sky);
-  r->peak = figures.peak;
-  r->mean = figures.mean;
-  r->energy = figures.energy;
-  r->pixel_hash = figures.pixel_hash;
-  r->notes = sky.notes;
-  r->file = "default";
+  auto r = make_probe_record("default", sky, "default");
   return std::shared_ptr<const ProbeRecord>(std::move(r));
 }
 

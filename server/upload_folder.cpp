@@ -50,4 +50,23 @@ bool is_content_id(const std::string& id) {
   return true;
 }
 
+std::vector<std::pair<std::string, nlohmann::json>> read_records(const std::filesystem::path& folder) {
+  std::vector<std::pair<std::string, nlohmann::json>> out;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    const auto& path = entry.path();
+    if (path.extension() != ".json" || !is_content_id(path.stem().string())) continue;
+    auto text = read_text_file(path);
+    if (!text.ok()) continue;
+    auto json = nlohmann::json::parse(*text, nullptr, false);
+    if (json.is_object() && json.value("id", "") == path.stem().string()) out.emplace_back(path.stem().string(), json);
+  }
+  return out;
+}
+
+Status write_record(const std::filesystem::path& folder, const std::string& id, const nlohmann::json& record) {
+  const std::string text = record.dump();
+  return write_file_atomically(folder / (id + ".json"), std::span(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
+}
+
 }  // namespace pem::server

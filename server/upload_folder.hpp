@@ -6,6 +6,10 @@
 #include <filesystem>
 #include <span>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "core/expected.hpp"
 
@@ -18,5 +22,10 @@ Expected<std::string> read_text_file(const std::filesystem::path& path);
 std::filesystem::path staging_path(const std::filesystem::path& final_path);
 // Content ids are 32 lowercase hex digits; anything else never reaches the file system.
 bool is_content_id(const std::string& id);
+
+// The records (`<id>.json`) a previous run left in `folder`, each with its id; records that
+// do not parse are left out (their uploads are made again when a client needs them).
+std::vector<std::pair<std::string, nlohmann::json>> read_records(const std::filesystem::path& folder);
+Status write_record(const std::filesystem::path& folder, const std::string& id, const nlohmann::json& record);
 
 }  // namespace pem::server
