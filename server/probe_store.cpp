@@ -66,7 +66,7 @@ Expected<std::unique_ptr<ProbeStore>> ProbeStore::open(const std::filesystem::pa
   for (const auto& [id, json] : read_records(folder)) {
     try {
       auto record = from_json(json, folder);
-      if (std::filesystem::is_regular_file(record->file)) store->records_[id] = std::move(record);
+      if (std::filesystem::is_regular_file(record->file)) store->records_.insert(id, std::move(record));
     } catch (const std::exception&) {
       // A record missing a field is skipped like one that does not parse.
     }
@@ -89,26 +89,15 @@ Expected<StoredProbe> ProbeStore::put(std::span<const uint8_t> bytes, const Serv
 
   PEM_CHECK(write_file_atomically(record->file, bytes));
   PEM_CHECK(write_record(folder_, id, to_json(*record)));
-  std::lock_guard lock(mutex_);
-  const auto [it, inserted] = records_.emplace(id, std::move(record));
-  return StoredProbe{it->second, inserted};
+  const auto [kept, inserted] = records_.insert(id, std::move(record));
+  return StoredProbe{kept, inserted};
 }
 
-std::shared_ptr<const ProbeRecord> ProbeStore::find(const std::string& id) const {
-  std::lock_guard lock(mutex_);
-  const auto it = records_.find(id);
-  return it == records_.end() ? nullptr : it->second;
-}
+std::shared_ptr<const ProbeRecord> ProbeStore::find(const std::string& id) const { return records_.find(id); }
 
 bool ProbeStore::remove(const std::string& id) {
-  std::shared_ptr<const ProbeRecord> record;
-  {
-    std::lock_guard lock(mutex_);
-    const auto it = records_.find(id);
-    if (it == records_.end()) return false;
-    record = it->second;
-    records_.erase(it);
-  }
+  const auto record = records_.erase(id);
+  if (!record) return false;
   std::error_code ec;
   std::filesystem::remove(folder_ / (id + ".json"), ec);
   std::filesystem::remove(record->file, ec);

@@ -5,14 +5,13 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "core/expected.hpp"
+#include "record_index.hpp"
 #include "render_session.hpp"
 #include "service_options.hpp"
 
@@ -51,8 +50,7 @@ class ProbeStore {
  private:
   explicit ProbeStore(std::filesystem::path folder) : folder_(std::move(folder)) {}
   std::filesystem::path folder_;
-  mutable std::mutex mutex_;
-  std::map<std::string, std::shared_ptr<const ProbeRecord>> records_;
+  RecordIndex<ProbeRecord> records_;
 };
 
 }  // namespace pem::server

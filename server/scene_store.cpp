@@ -107,7 +107,7 @@ Expected<std::unique_ptr<SceneStore>> SceneStore::open(const std::filesystem::pa
   for (const auto& [id, json] : read_records(folder)) {
     try {
       auto record = from_json(json, folder);
-      if (std::filesystem::is_regular_file(record->file)) store->records_[id] = std::move(record);
+      if (std::filesystem::is_regular_file(record->file)) store->records_.insert(id, std::move(record));
     } catch (const std::exception&) {
       // A record missing a field is skipped like one that does not parse.
     }
@@ -161,22 +161,14 @@ Expected<StoredScene> SceneStore::put(const std::vector<ScenePart>& parts, const
   }
   if (ec) cleanup();  // another upload of the same bytes got there first
   PEM_CHECK(write_record(folder_, id, to_json(*record)));
-  std::lock_guard lock(mutex_);
-  const auto [it, inserted] = records_.emplace(id, std::move(record));
-  return StoredScene{it->second, inserted};
+  const auto [kept, inserted] = records_.insert(id, std::move(record));
+  return StoredScene{kept, inserted};
 }
 
-std::shared_ptr<const SceneRecord> SceneStore::find(const std::string& id) const {
-  std::lock_guard lock(mutex_);
-  const auto it = records_.find(id);
-  return it == records_.end() ? nullptr : it->second;
-}
+std::shared_ptr<const SceneRecord> SceneStore::find(const std::string& id) const { return records_.find(id); }
 
 bool SceneStore::remove(const std::string& id) {
-  {
-    std::lock_guard lock(mutex_);
-    if (!records_.erase(id)) return false;
-  }
+  if (!records_.erase(id)) return false;
   std::error_code ec;
   std::filesystem::remove(folder_ / (id + ".json"), ec);
   std::filesystem::remove_all(folder_ / id, ec);

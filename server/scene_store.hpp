@@ -7,13 +7,12 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
 #include "core/expected.hpp"
+#include "record_index.hpp"
 #include "service_options.hpp"
 
 namespace pem::server {
@@ -52,8 +51,7 @@ class SceneStore {
  private:
   explicit SceneStore(std::filesystem::path folder) : folder_(std::move(folder)) {}
   std::filesystem::path folder_;
-  mutable std::mutex mutex_;
-  std::map<std::string, std::shared_ptr<const SceneRecord>> records_;
+  RecordIndex<SceneRecord> records_;
 };
 
 }  // namespace pem::server
