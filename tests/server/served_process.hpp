@@ -2,6 +2,7 @@
 // `pemrender serve` as its own process on a free loopback port, for what only a process
 // shows: signals, exit status, and state that must survive a restart.
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -24,6 +25,10 @@ class ServedProcess {
       ::dup2(out[1], STDOUT_FILENO);
       ::close(out[0]);
       ::close(out[1]);
+      // Under LeakSanitizer lavapipe's instance teardown leaks 112 bytes after its module is
+      // unloaded, where no suppression can name it, and that would set the exit status; the
+      // in-process service tests keep leak checking on for the service's own code.
+      ::setenv("ASAN_OPTIONS", "detect_leaks=0", 1);
       std::vector<std::string> all{PEMRENDER_BINARY, "serve", "--listen", "127.0.0.1:0"};
       all.insert(all.end(), args.begin(), args.end());
       std::vector<char*> argv;
