@@ -59,18 +59,9 @@ std::shared_ptr<ProbeRecord> make_probe_record(const std::string& id, const api:
 }
 
 Expected<std::unique_ptr<ProbeStore>> ProbeStore::open(const std::filesystem::path& folder) {
-  std::error_code ec;
-  std::filesystem::create_directories(folder, ec);
-  if (ec) return make_error(ErrorCode::Io, "cannot create " + folder.string() + ": " + ec.message());
+  PEM_CHECK(open_upload_folder(folder));
   std::unique_ptr<ProbeStore> store(new ProbeStore(folder));
-  for (const auto& [id, json] : read_records(folder)) {
-    try {
-      auto record = from_json(json, folder);
-      if (std::filesystem::is_regular_file(record->file)) store->records_.insert(id, std::move(record));
-    } catch (const std::exception&) {
-      // A record missing a field is skipped like one that does not parse.
-    }
-  }
+  store->records_.load(folder, [&](const nlohmann::json& json) { return from_json(json, folder); });
   return store;
 }
 

@@ -1,10 +1,14 @@
 #pragma once
 // The uploads a store knows, by content id, shared between request threads.
+#include <exception>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <utility>
+
+#include "upload_folder.hpp"
 
 namespace pem::server {
 
@@ -21,6 +25,18 @@ class RecordIndex {
     std::lock_guard lock(mutex_);
     const auto [it, inserted] = records_.emplace(id, std::move(record));
     return {it->second, inserted};
+  }
+  // The records a previous run left in `folder` (upload_folder.hpp) whose file is still there;
+  // one missing a field is skipped like one that does not parse.
+  template <class FromJson>
+  void load(const std::filesystem::path& folder, const FromJson& from_json) {
+    for (const auto& [id, json] : read_records(folder)) {
+      try {
+        std::shared_ptr<const Record> record = from_json(json);
+        if (std::filesystem::is_regular_file(record->file)) insert(id, std::move(record));
+      } catch (const std::exception&) {
+      }
+    }
   }
   // The record removed, or null when there was none.
   std::shared_ptr<const Record> erase(const std::string& id) {

@@ -97,21 +97,9 @@ std::shared_ptr<const SceneRecord> from_json(const nlohmann::json& j, const std:
 }  // namespace
 
 Expected<std::unique_ptr<SceneStore>> SceneStore::open(const std::filesystem::path& folder) {
-  std::error_code ec;
-  std::filesystem::create_directories(folder, ec);
-  if (ec) return make_error(ErrorCode::Io, "cannot create " + folder.string() + ": " + ec.message());
+  PEM_CHECK(open_upload_folder(folder));
   std::unique_ptr<SceneStore> store(new SceneStore(folder));
-  for (const auto& entry : std::filesystem::directory_iterator(folder, ec))
-    if (entry.path().filename().string().rfind(".staging-", 0) == 0)
-      std::filesystem::remove_all(entry.path(), ec);  // left by an upload that did not finish
-  for (const auto& [id, json] : read_records(folder)) {
-    try {
-      auto record = from_json(json, folder);
-      if (std::filesystem::is_regular_file(record->file)) store->records_.insert(id, std::move(record));
-    } catch (const std::exception&) {
-      // A record missing a field is skipped like one that does not parse.
-    }
-  }
+  store->records_.load(folder, [&](const nlohmann::json& json) { return from_json(json, folder); });
   return store;
 }
 

@@ -14,6 +14,15 @@ std::filesystem::path staging_path(const std::filesystem::path& final_path) {
                                      final_path.filename().string());
 }
 
+Status open_upload_folder(const std::filesystem::path& folder) {
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec) return make_error(ErrorCode::Io, "cannot create " + folder.string() + ": " + ec.message());
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec))
+    if (entry.path().filename().string().rfind(".staging-", 0) == 0) std::filesystem::remove_all(entry.path(), ec);
+  return ok_status();
+}
+
 Status write_file_atomically(const std::filesystem::path& path, std::span<const uint8_t> bytes) {
   const std::filesystem::path temp = staging_path(path);
   {

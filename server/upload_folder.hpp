@@ -15,6 +15,8 @@
 
 namespace pem::server {
 
+// Creates the folder, or clears what an upload that did not finish left in it.
+Status open_upload_folder(const std::filesystem::path& folder);
 // Writes `bytes` to `path` through a temporary file in the same folder and a rename.
 Status write_file_atomically(const std::filesystem::path& path, std::span<const uint8_t> bytes);
 Expected<std::string> read_text_file(const std::filesystem::path& path);
