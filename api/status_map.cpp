@@ -6,6 +6,7 @@ int http_status(ErrorCode code) {
   switch (code) {
     case ErrorCode::InvalidArgument: return 400;
     case ErrorCode::NotFound: return 404;
+    case ErrorCode::SizeMismatch:
     case ErrorCode::Unsupported: return 422;
     case ErrorCode::LimitExceeded: return 413;
     case ErrorCode::Timeout: return 504;
@@ -23,6 +24,7 @@ int exit_code(ErrorCode code) {
   switch (code) {
     case ErrorCode::InvalidArgument: return 64;  // EX_USAGE
     case ErrorCode::NotFound: return 66;         // EX_NOINPUT
+    case ErrorCode::SizeMismatch:
     case ErrorCode::Unsupported: return 65;      // EX_DATAERR
     case ErrorCode::LimitExceeded: return 65;
     case ErrorCode::Io: return 74;               // EX_IOERR

@@ -5,6 +5,7 @@ namespace pem {
 const char* to_string(ErrorCode code) {
   switch (code) {
     case ErrorCode::InvalidArgument: return "invalid argument";
+    case ErrorCode::SizeMismatch: return "size mismatch";
     case ErrorCode::NotFound: return "not found";
     case ErrorCode::Unsupported: return "unsupported";
     case ErrorCode::LimitExceeded: return "limit exceeded";

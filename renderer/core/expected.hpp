@@ -10,6 +10,7 @@ namespace pem {
 
 enum class ErrorCode {
   InvalidArgument,  // the caller's input is malformed or out of range
+  SizeMismatch,     // two images compared pixel for pixel differ in size
   NotFound,         // a named file or resource does not exist
   Unsupported,      // valid input using a feature pemrender does not implement
   LimitExceeded,    // input larger than a configured limit
