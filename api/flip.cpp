@@ -13,6 +13,8 @@
 #include <glm/matrix.hpp>
 #include <glm/vec3.hpp>
 
+#include "image_pair.hpp"
+
 namespace pem::api {
 namespace {
 
@@ -275,13 +277,7 @@ FlipFeatureFilters flip_feature_filters(double ppd) {
 }
 
 Expected<Image> ldr_flip(const Image& test, const Image& reference, double ppd) {
-  if (test.width != reference.width || test.height != reference.height)
-    return make_error(ErrorCode::InvalidArgument, "FLIP: the images differ in size: " + std::to_string(test.width) +
-                                                      "x" + std::to_string(test.height) + " against " +
-                                                      std::to_string(reference.width) + "x" +
-                                                      std::to_string(reference.height));
-  if (test.channels < 3 || reference.channels < 3)
-    return make_error(ErrorCode::InvalidArgument, "FLIP: an image has fewer than 3 channels");
+  PEM_CHECK(check_image_pair(test, reference));
   if (!(ppd >= kFlipMinPpd && ppd <= kFlipMaxPpd))
     return make_error(ErrorCode::InvalidArgument, "FLIP: pixels per degree must be between " +
                                                       std::to_string(int(kFlipMinPpd)) + " and " +

@@ -52,8 +52,8 @@ FlipFeatureFilters flip_feature_filters(double ppd);
 
 // The per-pixel LDR-FLIP error (1 channel, in [0, 1]) between two display-encoded sRGB
 // images (channels 0-2; values are clamped to [0, 1]). Filters replicate edge pixels.
-// InvalidArgument when sizes differ, an image has fewer than 3 channels, or ppd is outside
-// [kFlipMinPpd, kFlipMaxPpd].
+// SizeMismatch when sizes differ; InvalidArgument when an image has fewer than 3
+// channels or ppd is outside [kFlipMinPpd, kFlipMaxPpd].
 Expected<Image> ldr_flip(const Image& test, const Image& reference, double ppd = kFlipDefaultPpd);
 
 // LDR-FLIP of two linear frames as to_display(options.display) shows them.

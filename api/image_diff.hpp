@@ -14,6 +14,7 @@
 
 #include "core/expected.hpp"
 #include "flip.hpp"
+#include "hdr_flip.hpp"
 #include "image/image.hpp"
 
 namespace pem::api {
@@ -67,16 +68,9 @@ struct FlipStats {
   std::vector<FlipPercentile> percentiles;  // 50, 90, 95, 99 and the gates', ascending
 };
 
-// HDR-FLIP's exposure range, from the reference as the authors compute it.
-struct HdrExposures {
-  double start = 0;  // stops
-  double stop = 0;
-  int count = 0;
-};
-
 struct HdrFlipStats {
   FlipStats flip;
-  HdrExposures exposures;
+  HdrExposures exposures;  // from the reference (hdr_flip.hpp)
 };
 
 struct DiffMetrics {
@@ -113,14 +107,17 @@ struct DiffReport {
 Expected<DiffReport> diff_images(const Image& test, const Image& reference, DiffInputKind kind,
                                  const DiffOptions& options);
 
-// Reads both files (the kind from their format: EXR is Hdr, others Ldr; mixed kinds are
-// Unsupported) and diffs them. An input that is missing is NotFound, one that cannot be
+// Reads both files and diffs them; the kind from their format (OpenEXR and Radiance
+// are Hdr, others Ldr; mixed kinds are Unsupported). An input that is missing is NotFound, one that cannot be
 // read or decoded is Io; each message names the file.
 Expected<DiffReport> diff_files(const std::filesystem::path& test, const std::filesystem::path& reference,
                                 const DiffOptions& options);
 
-// The flip map in FLIP's magma colour map, with a legend strip under it (0 to 1,
-// labelled), display-encoded RGB ready to write as PNG.
+// The rows diff_heatmap adds under the map for its legend.
+inline constexpr uint32_t kHeatmapLegendHeight = 20;
+
+// The flip map in FLIP's magma colour map (every pixel, compared or not), with a legend
+// strip under it (0 to 1, labelled): display-encoded RGB ready to write as PNG.
 Image diff_heatmap(const DiffReport& report);
 
 // Every metric, the verdict, the reasons, the worst pixel and the thresholds used

@@ -25,9 +25,9 @@ struct ImageComparison {
   Image flip_map;
 };
 
-// InvalidArgument when the sizes differ or either image has fewer than 3 channels, or
-// for a pixels-per-degree outside flip.hpp's range. Both frames are linear; FLIP sees
-// them through to_display(flip.display).
+// SizeMismatch when the sizes differ; InvalidArgument when either image has fewer than
+// 3 channels, or for a pixels-per-degree outside flip.hpp's range. Both frames are
+// linear; FLIP sees them through to_display(flip.display).
 Expected<ImageComparison> compare_images(const Image& test, const Image& reference,
                                          CompareMask mask = CompareMask::Covered, const FlipOptions& flip = {});
 

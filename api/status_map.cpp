@@ -1,5 +1,7 @@
 #include "status_map.hpp"
 
+#include "image_diff.hpp"
+
 namespace pem::api {
 
 int http_status(ErrorCode code) {
@@ -35,6 +37,29 @@ int exit_code(ErrorCode code) {
     case ErrorCode::Internal: return 70;         // EX_SOFTWARE
   }
   return 70;
+}
+
+// The diff gate's codes are idiff's (OpenImageIO), which CI scripts already read.
+int diff_exit_code(DiffVerdict verdict) {
+  switch (verdict) {
+    case DiffVerdict::Pass: return 0;
+    case DiffVerdict::Warn: return 1;
+    case DiffVerdict::Fail: return 2;
+  }
+  return 2;
+}
+
+int diff_exit_code(const Error& error) {
+  switch (error.code) {
+    case ErrorCode::SizeMismatch: return 3;
+    case ErrorCode::NotFound:
+    case ErrorCode::Io: return 4;
+    default: return exit_code(error.code);
+  }
+}
+
+int diff_exit_code(const Expected<DiffReport>& result) {
+  return result ? diff_exit_code(result->verdict) : diff_exit_code(result.error());
 }
 
 }  // namespace pem::api

@@ -1,5 +1,6 @@
 #pragma once
-// The one place error codes become HTTP statuses and process exit codes.
+// The one place error codes become HTTP statuses and process exit codes; the diff
+// gate's exit codes (diff_exit_code, declared in image_diff.hpp) are mapped here too.
 #include "core/expected.hpp"
 
 namespace pem::api {
