@@ -24,6 +24,10 @@ tags:
     description: glTF 2.0 scenes.
   - name: renders
     description: Images of a scene under a probe.
+  - name: diff
+    description: Image comparison, the gate `pemrender diff` and `pemrender check` use.
+  - name: batch
+    description: Many renders as one job, their images as one zip.
   - name: operations
     description: Health, readiness and metrics.
 paths:
@@ -307,12 +311,142 @@ paths:
         '422': {$ref: '#/components/responses/Unprocessable'}
         '429': {$ref: '#/components/responses/TooManyRequests'}
         '503': {$ref: '#/components/responses/Unavailable'}
+  /v1/diff:
+    post:
+      tags: [diff]
+      operationId: diff
+      summary: Compare a test image with a reference, as `pemrender diff --json` does.
+      description: |
+        Parts `test` and `reference` (PNG, compared as sRGB with LDR-FLIP, or EXR, compared as
+        linear HDR with HDR-FLIP) and optionally `thresholds` (JSON: fail, warn, fail_percent,
+        pixel_threshold, percentiles; docs/diff.md). The answer is 200 whatever the verdict:
+        the verdict is in the report.
+      parameters:
+        - name: heatmap
+          in: query
+          description: Add the FLIP heatmap (magma, with its legend) as a PNG data URI.
+          schema: {type: boolean}
+        - name: mask_alpha
+          in: query
+          description: Leave out pixels the reference's alpha does not cover.
+          schema: {type: boolean}
+        - name: ppd
+          in: query
+          description: The observer's pixels per degree (default 67.02).
+          schema: {type: number, minimum: 1, maximum: 1000}
+      requestBody:
+        required: true
+        content:
+          multipart/form-data:
+            schema:
+              type: object
+              required: [test, reference]
+              properties:
+                test: {type: string, contentMediaType: application/octet-stream}
+                reference: {type: string, contentMediaType: application/octet-stream}
+                thresholds: {type: object}
+      responses:
+        '200':
+          description: The comparison.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/DiffReport'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '415': {$ref: '#/components/responses/UnsupportedMediaType'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '429': {$ref: '#/components/responses/TooManyRequests'}
+        '503': {$ref: '#/components/responses/Unavailable'}
+  /v1/batch:
+    post:
+      tags: [batch]
+      operationId: submitBatch
+      summary: Queue many renders; fetch their images as one zip when done.
+      description: |
+        A JSON list of render requests (application/json) or JSON Lines
+        (application/x-ndjson), each with `output`: the image's name in the zip (a relative
+        path ending in .png or .exr), or an object with `path` and the request's output
+        options. Each request is admitted as POST /v1/renders admits it; one it refuses
+        fails alone, with the reason in the job's items. The renders run one at a time
+        through the render queue, so a batch never crowds out single renders.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: array
+              items: {$ref: '#/components/schemas/BatchRender'}
+          application/x-ndjson:
+            schema: {type: string}
+      responses:
+        '202':
+          description: Queued.
+          headers:
+            Location: {$ref: '#/components/headers/Location'}
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/BatchJob'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '415': {$ref: '#/components/responses/UnsupportedMediaType'}
+        '429': {$ref: '#/components/responses/TooManyRequests'}
+  /v1/batch/{id}:
+    parameters:
+      - $ref: '#/components/parameters/BatchId'
+    get:
+      tags: [batch]
+      operationId: getBatch
+      summary: A batch's progress and each item's state.
+      responses:
+        '200':
+          description: The batch.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/BatchJob'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+    delete:
+      tags: [batch]
+      operationId: deleteBatch
+      summary: Cancel a batch and delete its images.
+      responses:
+        '204': {description: Deleted.}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+  /v1/batch/{id}/outputs.zip:
+    parameters:
+      - $ref: '#/components/parameters/BatchId'
+    get:
+      tags: [batch]
+      operationId: getBatchOutputs
+      summary: The images of a finished batch, as a zip of stored entries named by `output`.
+      responses:
+        '200':
+          description: The zip; failed items are left out (the job says why).
+          content:
+            application/zip:
+              schema: {type: string, contentMediaType: application/zip}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409':
+          description: The batch is still queued or running.
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
 components:
   securitySchemes:
     bearer:
       type: http
       scheme: bearer
   parameters:
+    BatchId:
+      name: id
+      in: path
+      required: true
+      description: The id POST /v1/batch gave (32 hex digits).
+      schema: {type: string, pattern: '^[0-9a-f]{32}$'}
     Id:
       name: id
       in: path
@@ -409,6 +543,52 @@ components:
         warnings:
           type: array
           items: {type: string}
+    DiffReport:
+      type: object
+      description: Every metric, the verdict, its reasons, the worst pixel and the thresholds used (docs/diff.md).
+      required: [verdict]
+      properties:
+        verdict: {type: string, enum: [pass, warn, fail]}
+        reasons:
+          type: array
+          items: {type: string}
+        heatmap: {type: string, description: 'With ?heatmap=true: data:image/png;base64,...'}
+      additionalProperties: true
+    BatchRender:
+      type: object
+      description: A render request (RenderRequest) with `output`, the image's name in the zip.
+      required: [output]
+      properties:
+        output:
+          oneOf:
+            - {type: string}
+            - type: object
+              required: [path]
+              properties:
+                path: {type: string}
+      additionalProperties: true
+    BatchJob:
+      type: object
+      required: [id, state, total, done, failed, items]
+      properties:
+        id: {type: string}
+        state: {type: string, enum: [queued, running, done, cancelled]}
+        total: {type: integer}
+        done: {type: integer}
+        failed: {type: integer}
+        elapsed_s: {type: number}
+        outputs: {type: string, description: The zip's path.}
+        items:
+          type: array
+          items:
+            type: object
+            required: [output, state]
+            properties:
+              output: {type: string}
+              state: {type: string, enum: [waiting, done, failed]}
+              error: {type: string}
+              render_ms: {type: number}
+              bytes: {type: integer}
     Vec3:
       type: array
       items: {type: number}

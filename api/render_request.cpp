@@ -250,18 +250,25 @@ RenderRequest resolve_paths(RenderRequest request, const std::filesystem::path& 
   return request;
 }
 
-Expected<RenderRequest> resolve_paths_within(RenderRequest request, const std::filesystem::path& base,
-                                             const std::filesystem::path& root) {
+Expected<std::filesystem::path> resolve_path_within(const std::string& path, const std::filesystem::path& base,
+                                                    const std::filesystem::path& root, const std::string& field) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::path inside = fs::weakly_canonical(fs::absolute(root), ec);
-  if (ec) return make_error(ErrorCode::Internal, "cannot resolve the request root " + root.string() + ": " + ec.message());
+  if (ec) return make_error(ErrorCode::Internal, "cannot resolve the root " + root.string() + ": " + ec.message());
+  const fs::path resolved = fs::weakly_canonical(fs::absolute(base / path), ec);
+  const fs::path relative = resolved.lexically_relative(inside);
+  if (ec || path.empty() || relative.empty() || *relative.begin() == "..")
+    return make_error(ErrorCode::InvalidArgument,
+                      field + ": '" + path + "' is outside the directory " + inside.string() + " it may name");
+  return resolved;
+}
+
+Expected<RenderRequest> resolve_paths_within(RenderRequest request, const std::filesystem::path& base,
+                                             const std::filesystem::path& root) {
   const auto confine = [&](std::string& p, const char* field) -> Status {
     if (p == "default") return ok_status();
-    const fs::path resolved = fs::weakly_canonical(fs::absolute(base / p), ec);
-    const fs::path relative = resolved.lexically_relative(inside);
-    if (ec || relative.empty() || *relative.begin() == "..")
-      return field_error(std::string(".") + field, "'" + p + "' is outside the directory requests may read");
+    PEM_TRY(resolved, resolve_path_within(p, base, root, std::string("request.") + field));
     p = resolved.string();
     return ok_status();
   };

@@ -78,4 +78,9 @@ RenderRequest resolve_paths(RenderRequest request, const std::filesystem::path& 
 Expected<RenderRequest> resolve_paths_within(RenderRequest request, const std::filesystem::path& base,
                                              const std::filesystem::path& root);
 
+// One path from outside (a golden image, an output), confined the same way; the error
+// names `field`.
+Expected<std::filesystem::path> resolve_path_within(const std::string& path, const std::filesystem::path& base,
+                                                    const std::filesystem::path& root, const std::string& field);
+
 }  // namespace pem::api

@@ -16,6 +16,8 @@ int render_command(const Args& args);
 int devices_command(const Args& args);
 int probe_command(const Args& args);
 int diff_command(const Args& args);
+// Render tests against golden images: check_command.cpp over api/check_suite.
+int check_command(const Args& args);
 // The HTTP service: serve_command.cpp over server/.
 int serve_command(const Args& args);
 

@@ -13,6 +13,8 @@ constexpr const char* kCommands =
     "  probe     inspect a probe: statistics and median-cut lights (pemrender probe --help)\n"
     "  diff      a render against a reference image as a CI gate: RMSE, PSNR, FLIP and a\n"
     "            pass/warn/fail exit code (pemrender diff --help)\n"
+    "  check     render tests and compare each with its golden image; JUnit and HTML\n"
+    "            reports (pemrender check --help)\n"
     "  devices   show the Vulkan device that would be chosen\n"
     "\n"
     "environment: PEM_DEVICE=<name substring> picks a device, PEM_VALIDATION=1 enables\n"
@@ -25,7 +27,8 @@ namespace pem::cli {
 int pemrender_command(const Args& command_line) {
   using Command = int (*)(const Args&);
   const std::map<std::string, Command> commands{{"render", render_command}, {"probe", probe_command},
-                                                {"diff", diff_command},     {"serve", serve_command},
+                                                {"diff", diff_command},     {"check", check_command},
+                                                {"serve", serve_command},
                                                 {"devices", devices_command}};
   // A command's own --help and errors are its own: only what comes before one is parsed here.
   if (!command_line.empty())
@@ -36,7 +39,7 @@ int pemrender_command(const Args& command_line) {
   std::string command;
   bool version = false;
   app.add_flag("--version", version, "print the version");
-  app.add_option("command", command, "serve, render, probe, diff, devices or help");
+  app.add_option("command", command, "serve, render, probe, diff, check, devices or help");
   app.footer(kCommands);
   if (auto done = parse_command_line(app, command_line)) return *done;
   if (version) {

@@ -8,7 +8,7 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers
   glslang-tools glslang-dev spirv-tools
   libglm-dev libtinygltf-dev libopenimageio-dev
-  libcpp-httplib-dev nlohmann-json3-dev libgtest-dev libembree-dev libcli11-dev
+  libcpp-httplib-dev nlohmann-json3-dev libgtest-dev libembree-dev libcli11-dev zlib1g-dev
   python3-matplotlib prometheus nginx
 )
 # The tests' npm tools (scripts/install-test-tools.sh) need npm; a Node.js installed

@@ -78,7 +78,7 @@ Expected<StoredProbe> ProbeStore::put(std::span<const uint8_t> bytes, const Serv
 
   auto record = make_probe_record(id, loaded, folder_ / (id + extension));
 
-  PEM_CHECK(write_file_atomically(record->file, bytes));
+  PEM_CHECK(api::write_file_atomically(record->file, bytes));
   PEM_CHECK(write_record(folder_, id, to_json(*record)));
   const auto [kept, inserted] = records_.insert(id, std::move(record));
   return StoredProbe{kept, inserted};

@@ -55,7 +55,7 @@ Status write_parts(const std::filesystem::path& folder, const std::vector<SceneP
     std::filesystem::create_directories(path.parent_path(), ec);
     if (ec || !is_inside_folder(path, folder))
       return make_error(ErrorCode::InvalidArgument, "part \"" + p.name + "\" does not name a file inside the scene");
-    PEM_CHECK(write_file_atomically(path, std::span(reinterpret_cast<const uint8_t*>(p.bytes.data()), p.bytes.size())));
+    PEM_CHECK(api::write_file_atomically(path, std::span(reinterpret_cast<const uint8_t*>(p.bytes.data()), p.bytes.size())));
   }
   return ok_status();
 }
@@ -109,7 +109,7 @@ Expected<StoredScene> SceneStore::put(const std::vector<ScenePart>& parts, const
   if (auto known = find(id)) return StoredScene{known, false};
 
   const std::filesystem::path final_folder = folder_ / id;
-  const std::filesystem::path staging = staging_path(final_folder);
+  const std::filesystem::path staging = api::staging_path(final_folder);
   std::error_code ec;
   std::filesystem::create_directories(staging, ec);
   if (ec) return make_error(ErrorCode::Io, "cannot create " + staging.string());

@@ -11,6 +11,7 @@
 
 #include "session_probes.hpp"
 #include "problem.hpp"
+#include "batch_jobs.hpp"
 #include "routes.hpp"
 #include "scene/default_scene.hpp"
 #include "service_state.hpp"
@@ -136,13 +137,16 @@ Expected<std::unique_ptr<Service>> Service::create(gpu::Context& gpu, const Serv
     PEM_TRY(auth, BearerAuth::from_file(*options.token_file));
     state->auth = std::move(auth);
   }
+  PEM_TRY(batches, BatchJobs::open(*state, uploads / "batches"));
+  state->batches = std::move(batches);
   PEM_TRY(default_probe, default_probe_record());
   state->default_probe = std::move(default_probe);
   state->default_scene = default_scene_record();
 
   service->http_ = std::make_unique<httplib::Server>();
   configure_http(*service->http_, *state);
-  for (auto routes : {health_routes(*state), probe_routes(*state), scene_routes(*state), render_routes(*state)}) {
+  for (auto routes : {health_routes(*state), probe_routes(*state), scene_routes(*state), render_routes(*state),
+                      batch_routes(*state), diff_routes(*state)}) {
     add_routes(*service->http_, *state, routes);
     for (const Route& r : routes) service->route_names_.push_back(r.name);
   }
@@ -151,6 +155,8 @@ Expected<std::unique_ptr<Service>> Service::create(gpu::Context& gpu, const Serv
 }
 
 Service::~Service() {
+  // The batch worker waits on queued renders: it stops before the queue drains.
+  if (state_) state_->batches.reset();
   if (state_) state_->queue->drain();
   if (!temporary_uploads_.empty()) {
     std::error_code ec;

@@ -1,5 +1,7 @@
 #include "service_state.hpp"
 
+#include "batch_jobs.hpp"
+
 #include <fstream>
 #include <set>
 
@@ -15,6 +17,9 @@ uint64_t resident_bytes() {
 }
 
 }  // namespace
+
+ServiceState::ServiceState() = default;
+ServiceState::~ServiceState() = default;
 
 std::shared_ptr<const ProbeRecord> ServiceState::find_probe(const std::string& id) const {
   return id == "default" ? default_probe : probes->find(id);

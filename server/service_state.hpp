@@ -30,7 +30,11 @@ struct EncodedRender {
   double render_ms = 0.0;
 };
 
+class BatchJobs;
+
 struct ServiceState {
+  ServiceState();
+  ~ServiceState();
   ServiceOptions options;
   gpu::Context* gpu = nullptr;
   std::unique_ptr<api::RenderSession> session;
@@ -38,6 +42,7 @@ struct ServiceState {
   std::unique_ptr<SceneStore> scenes;
   std::unique_ptr<RenderQueue> queue;
   std::unique_ptr<LruCache<EncodedRender>> results;
+  std::unique_ptr<BatchJobs> batches;  // POST /v1/batch
   BearerAuth auth = BearerAuth::open();
   Metrics metrics;
   AccessLog log;

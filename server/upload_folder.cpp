@@ -1,46 +1,16 @@
 #include "upload_folder.hpp"
 
-#include <atomic>
 #include <fstream>
 #include <sstream>
 
-#include <unistd.h>
-
 namespace pem::server {
-
-std::filesystem::path staging_path(const std::filesystem::path& final_path) {
-  static std::atomic<uint64_t> counter{0};
-  return final_path.parent_path() / (".staging-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
-                                     final_path.filename().string());
-}
 
 Status open_upload_folder(const std::filesystem::path& folder) {
   std::error_code ec;
   std::filesystem::create_directories(folder, ec);
   if (ec) return make_error(ErrorCode::Io, "cannot create " + folder.string() + ": " + ec.message());
   for (const auto& entry : std::filesystem::directory_iterator(folder, ec))
-    if (entry.path().filename().string().rfind(".staging-", 0) == 0) std::filesystem::remove_all(entry.path(), ec);
-  return ok_status();
-}
-
-Status write_file_atomically(const std::filesystem::path& path, std::span<const uint8_t> bytes) {
-  const std::filesystem::path temp = staging_path(path);
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(temp, ec);
-      return make_error(ErrorCode::Io, "cannot write " + temp.string());
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(temp, path, ec);
-  if (ec) {
-    std::filesystem::remove(temp, ec);
-    return make_error(ErrorCode::Io, "cannot rename into " + path.string());
-  }
+    if (api::is_staging_name(entry.path().filename().string())) std::filesystem::remove_all(entry.path(), ec);
   return ok_status();
 }
 
@@ -75,7 +45,7 @@ std::vector<std::pair<std::string, nlohmann::json>> read_records(const std::file
 
 Status write_record(const std::filesystem::path& folder, const std::string& id, const nlohmann::json& record) {
   const std::string text = record.dump();
-  return write_file_atomically(folder / (id + ".json"), std::span(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
+  return api::write_file_atomically(folder / (id + ".json"), std::span(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
 }
 
 }  // namespace pem::server

@@ -11,17 +11,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "atomic_file.hpp"
 #include "core/expected.hpp"
 
 namespace pem::server {
 
 // Creates the folder, or clears what an upload that did not finish left in it.
 Status open_upload_folder(const std::filesystem::path& folder);
-// Writes `bytes` to `path` through a temporary file in the same folder and a rename.
-Status write_file_atomically(const std::filesystem::path& path, std::span<const uint8_t> bytes);
 Expected<std::string> read_text_file(const std::filesystem::path& path);
-// A fresh, private folder name beside `final_path` for building an entry before its rename.
-std::filesystem::path staging_path(const std::filesystem::path& final_path);
 // Content ids are 32 lowercase hex digits; anything else never reaches the file system.
 bool is_content_id(const std::string& id);
 

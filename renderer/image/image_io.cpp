@@ -284,4 +284,14 @@ Expected<Image> read_image(const std::filesystem::path& path) {
   return std::move(file.image);
 }
 
+Expected<ImageExtent> read_image_extent(const std::filesystem::path& path) {
+  PEM_CHECK(check_exists(path));
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) return make_error(ErrorCode::InvalidArgument, path.string() + ": " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+    return make_error(ErrorCode::InvalidArgument, path.string() + ": the header declares no pixels");
+  return ImageExtent{uint32_t(spec.width), uint32_t(spec.height), uint32_t(spec.nchannels)};
+}
+
 }  // namespace pem

@@ -61,4 +61,11 @@ Status write_image(const std::filesystem::path& path, const Image& image, const 
 // by alpha); 8/16-bit files come back as code / maxval.
 Expected<Image> read_image(const std::filesystem::path& path);
 
+struct ImageExtent {
+  uint32_t width = 0, height = 0, channels = 0;
+};
+// The size a file declares, from its header alone: lets a caller refuse an image too large
+// to decode before it allocates a byte of pixels.
+Expected<ImageExtent> read_image_extent(const std::filesystem::path& path);
+
 }  // namespace pem
