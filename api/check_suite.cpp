@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "atomic_file.hpp"
+#include "core/json_text.hpp"
 #include "render_job.hpp"
 #include "render_session.hpp"
 
@@ -109,8 +110,7 @@ Expected<CheckSuite> read_check_suite(const fs::path& file, const fs::path& root
   if (!in) return make_error(ErrorCode::NotFound, "cannot open the tests file " + file.string());
   std::stringstream text;
   text << in.rdbuf();
-  json j = json::parse(text.str(), nullptr, false);
-  if (j.is_discarded()) return make_error(ErrorCode::InvalidArgument, file.string() + ": not valid JSON");
+  PEM_TRY(j, parse_json(text.str(), file.string()));
   auto suite = parse_check_suite(j, file.stem().string(), file.parent_path(), root);
   if (!suite.ok()) return make_error(suite.error().code, file.string() + ": " + suite.error().message);
   return suite;

@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/json_text.hpp"
+
 namespace pem::api {
 namespace {
 
@@ -232,12 +234,7 @@ Expected<RenderRequest> parse_render_request(const json& j, const RequestLimits&
 }
 
 Expected<RenderRequest> parse_render_request_text(const std::string& text, const RequestLimits& limits) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    return make_error(ErrorCode::InvalidArgument, std::string("request is not valid JSON: ") + e.what());
-  }
+  PEM_TRY(j, parse_json(text, "request"));
   return parse_render_request(j, limits);
 }
 

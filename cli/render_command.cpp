@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/json_text.hpp"
 #include "device.hpp"
 #include "render_job.hpp"
 #include "render_request.hpp"
@@ -32,11 +33,7 @@ Expected<nlohmann::json> read_request_file(const std::string& path) {
   if (!in) return make_error(ErrorCode::NotFound, "cannot open request file " + path);
   std::stringstream text;
   text << in.rdbuf();
-  try {
-    return nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::parse_error& e) {
-    return make_error(ErrorCode::InvalidArgument, path + " is not valid JSON: " + e.what());
-  }
+  return parse_json(text.str(), path);
 }
 
 Expected<ImageFormat> format_of(const std::filesystem::path& path) {

@@ -59,7 +59,8 @@ void send_problem(httplib::Response& response, const Problem& p) {
   nlohmann::json body = {{"type", "about:blank"}, {"title", p.title}, {"status", p.status}, {"detail", p.detail}};
   if (!p.field.empty()) body["field"] = p.field;
   response.status = p.status;
-  response.set_content(body.dump(), "application/problem+json");
+  // Details may quote a client's bytes, which need not be UTF-8.
+  response.set_content(body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), "application/problem+json");
 }
 
 }  // namespace pem::server

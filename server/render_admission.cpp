@@ -1,6 +1,7 @@
 #include "render_admission.hpp"
 
 #include "cache/content_hash.hpp"
+#include "core/json_text.hpp"
 #include "presets.hpp"
 
 namespace pem::server {
@@ -62,12 +63,9 @@ std::optional<Problem> over_limits(const api::RenderRequest& r, const ServiceLim
 }  // namespace
 
 Admission admit_render(const ServiceState& state, const std::string& body, const std::string& accept) {
-  nlohmann::json json;
-  try {
-    json = nlohmann::json::parse(body);
-  } catch (const nlohmann::json::parse_error& e) {
-    return refuse(400, std::string("the body is not valid JSON: ") + e.what());
-  }
+  auto parsed_body = parse_json(body, "the body");
+  if (!parsed_body.ok()) return refuse(400, parsed_body.error().message);
+  nlohmann::json json = std::move(*parsed_body);
   if (!json.is_object()) return refuse(400, "the render request must be a JSON object");
   api::RequestLimits request_limits;
   auto parsed = api::parse_render_request(json, request_limits);

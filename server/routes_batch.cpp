@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "batch_jobs.hpp"
+#include "core/json_text.hpp"
 #include "routes.hpp"
 #include "zip_archive.hpp"
 
@@ -17,8 +18,7 @@ using nlohmann::json;
 Expected<std::vector<json>> manifest_entries(const std::string& body, const std::string& type) {
   std::vector<json> entries;
   if (type == "application/json") {
-    json list = json::parse(body, nullptr, false);
-    if (list.is_discarded()) return make_error(ErrorCode::InvalidArgument, "the manifest is not valid JSON");
+    PEM_TRY(list, parse_json(body, "the manifest"));
     if (!list.is_array()) return make_error(ErrorCode::InvalidArgument, "the manifest must be a JSON list of render requests");
     for (auto& e : list) entries.push_back(std::move(e));
     return entries;
@@ -27,8 +27,7 @@ Expected<std::vector<json>> manifest_entries(const std::string& body, const std:
   std::string line;
   for (size_t number = 1; std::getline(lines, line); ++number) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    json e = json::parse(line, nullptr, false);
-    if (e.is_discarded()) return make_error(ErrorCode::InvalidArgument, "line " + std::to_string(number) + ": not valid JSON");
+    PEM_TRY(e, parse_json(line, "manifest line " + std::to_string(number)));
     entries.push_back(std::move(e));
   }
   return entries;

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <utility>
 
+#include "core/json_text.hpp"
 #include "image/image_io.hpp"
 #include "image_diff.hpp"
 #include "problem.hpp"
@@ -71,8 +72,7 @@ Expected<api::DiffOptions> diff_options(const httplib::Request& req) {
     options.ppd = ppd;
   }
   if (req.has_file("thresholds")) {
-    const json j = json::parse(req.get_file_value("thresholds").content, nullptr, false);
-    if (j.is_discarded()) return make_error(ErrorCode::InvalidArgument, "part \"thresholds\" is not valid JSON");
+    PEM_TRY(j, parse_json(req.get_file_value("thresholds").content, "part \"thresholds\""));
     PEM_TRY(thresholds, api::parse_diff_thresholds(j));
     options.thresholds = thresholds;
   }

@@ -3,6 +3,7 @@
 
 #include <httplib.h>
 
+#include "core/json_text.hpp"
 #include "render_admission.hpp"
 #include "render_work.hpp"
 #include "routes.hpp"
@@ -134,11 +135,9 @@ std::vector<Route> render_routes(ServiceState& state) {
                                                  "probe and request"));
          nlohmann::json request = nlohmann::json::object();
          if (req.has_file("request")) {
-           try {
-             request = nlohmann::json::parse(req.get_file_value("request").content);
-           } catch (const nlohmann::json::parse_error& e) {
-             return send_problem(res, problem(400, std::string("part \"request\" is not valid JSON: ") + e.what()));
-           }
+           auto parsed = parse_json(req.get_file_value("request").content, "part \"request\"");
+           if (!parsed.ok()) return send_problem(res, problem(400, parsed.error().message));
+           request = std::move(*parsed);
            if (!request.is_object()) return send_problem(res, problem(400, "part \"request\" must be a JSON object"));
          }
          if (req.has_file("probe")) {

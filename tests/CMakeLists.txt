@@ -35,3 +35,4 @@ foreach(check quality_figure_is_a_png_of_the_documented_size pem_build_figure_is
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
 add_subdirectory(deploy)
+add_subdirectory(bad-input)

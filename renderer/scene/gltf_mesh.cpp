@@ -304,6 +304,10 @@ Status append_primitive(const tinygltf::Model& model, const PrimitiveInstance& i
   const tinygltf::Primitive& primitive = *instance.primitive;
   const std::string& where = instance.where;
   const int mode = mode_of(primitive);
+  // glTF defines modes 0-6; any other value is a broken file, not a primitive to skip.
+  if (mode > TINYGLTF_MODE_TRIANGLE_FAN)
+    return make_error(ErrorCode::InvalidArgument,
+                      where + ": mode " + std::to_string(mode) + " is not a glTF primitive mode (0-6)");
   if (!is_triangle_mode(mode)) {
     scene.warnings.push_back(where + ": mode " + mode_name(mode) + " skipped (only triangles are rendered)");
     return ok_status();

@@ -163,7 +163,41 @@ std::optional<json> gltf_json(const GltfFile& file) {
   return document;
 }
 
+namespace {
+
+// tinygltf converts `extras` and extensions recursively, one stack frame per level: a
+// document nested thousands deep would overflow the stack. Measured without recursion.
+Status check_depth(const json& document) {
+  std::vector<std::pair<const json*, size_t>> pending{{&document, 1}};
+  while (!pending.empty()) {
+    const auto [value, depth] = pending.back();
+    pending.pop_back();
+    if (depth > kMaxGltfJsonDepth)
+      return make_error(ErrorCode::InvalidArgument, "the JSON is nested more than " + std::to_string(kMaxGltfJsonDepth) +
+                                                        " levels deep");
+    if (value->is_structured())
+      for (const auto& child : *value) pending.push_back({&child, depth + 1});
+  }
+  return ok_status();
+}
+
+// glTF 1.0 files parse as JSON but mean something else: refused rather than misread.
+Status check_version(const json& document) {
+  const auto asset = document.find("asset");
+  if (asset == document.end() || !asset->is_object()) return ok_status();  // tinygltf names it
+  const auto version = asset->find("version");
+  if (version == asset->end() || !version->is_string()) return ok_status();
+  const std::string v = version->get<std::string>();
+  if (v.rfind("2.", 0) != 0)
+    return make_error(ErrorCode::Unsupported, "asset.version is \"" + v + "\": only glTF 2.x files can be read");
+  return ok_status();
+}
+
+}  // namespace
+
 Status preflight_gltf(const json& document, const std::filesystem::path& folder, uint64_t max_file_bytes) {
+  PEM_CHECK(check_depth(document));
+  PEM_CHECK(check_version(document));
   PEM_CHECK(check_extensions(document));
   PEM_CHECK(check_uris(document, "buffers", "buffer", folder, max_file_bytes));
   PEM_CHECK(check_uris(document, "images", "image", folder, max_file_bytes));

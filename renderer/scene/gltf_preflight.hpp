@@ -29,7 +29,10 @@ std::optional<nlohmann::json> gltf_json(const GltfFile& file);
 // The extensions glTF files may require here.
 bool is_supported_required_extension(const std::string& name);
 
-// Unsupported for required extensions pemrender lacks (all named; Draco explained);
+// Far deeper than any real glTF (its own structure is 6 levels; extras rarely add 10).
+inline constexpr size_t kMaxGltfJsonDepth = 256;
+
+// InvalidArgument for a document nested deeper than kMaxGltfJsonDepth; Unsupported for required extensions pemrender lacks (all named; Draco explained);
 // InvalidArgument for a refused URI or an image bufferView outside its buffer; NotFound
 // for a missing external file; LimitExceeded for one above max_file_bytes.
 Status preflight_gltf(const nlohmann::json& document, const std::filesystem::path& folder,
