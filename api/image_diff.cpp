@@ -51,6 +51,19 @@ Error unreadable(const char* role, const std::filesystem::path& path, const Erro
   return make_error(code, std::string("cannot read the ") + role + " " + path.string() + ": " + error.message);
 }
 
+// Grey (and grey + alpha) files compare as RGB (and RGBA) with equal channels.
+Image as_rgb(Image image) {
+  if (image.channels >= 3) return image;
+  Image out = Image::make(image.width, image.height, image.channels + 2);
+  for (size_t i = 0, n = size_t(image.width) * image.height; i < n; ++i) {
+    const float* src = image.pixels.data() + i * image.channels;
+    float* dst = out.pixels.data() + i * out.channels;
+    dst[0] = dst[1] = dst[2] = src[0];
+    if (image.channels == 2) dst[3] = src[1];
+  }
+  return out;
+}
+
 struct Input {
   Image image;
   DiffInputKind kind = DiffInputKind::Ldr;
@@ -61,7 +74,7 @@ Expected<Input> read_input(const char* role, const std::filesystem::path& path) 
   if (!image) return unreadable(role, path, image.error());
   auto kind = kind_of_file(path);
   if (!kind) return unreadable(role, path, kind.error());
-  Input in{std::move(*image), *kind};
+  Input in{as_rgb(std::move(*image)), *kind};
   if (in.kind == DiffInputKind::Ldr)
     for (size_t i = 0; i < in.image.pixels.size(); i += in.image.channels)
       for (size_t c = 0; c < 3 && c < in.image.channels; ++c)
