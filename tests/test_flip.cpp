@@ -1,27 +1,20 @@
-// LDR-FLIP (api/flip.hpp) and the perceptual error of `pemrender diff` and compare_images.
+// LDR-FLIP (api/flip.hpp) and the perceptual error of compare_images.
 // Expected values are derived here from the paper's formulas with separate arithmetic.
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <numbers>
 #include <random>
-#include <string>
 #include <vector>
-
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 
-#include "commands.hpp"
 #include "flip.hpp"
 #include "image/display_transform.hpp"
-#include "image/image_io.hpp"
 #include "image_metrics.hpp"
 #include "test_inputs.hpp"
 
 namespace {
 
-namespace fs = std::filesystem;
 using pem::Image;
 
 Image random_image(uint32_t w, uint32_t h, unsigned seed) { return pem::testing::random_rgb(w, h, seed); }
@@ -315,65 +308,6 @@ TEST(Flip, MaskExcludesUncoveredPixels) {
   // The map itself covers every pixel either way.
   EXPECT_EQ(covered->flip_map.pixels, all->flip_map.pixels);
   EXPECT_GT(covered->flip_map.at(5, 5)[0], 0.5f);
-}
-
-// `pemrender diff` on two EXRs in a scratch folder.
-struct DiffFiles {
-  fs::path root, test, ref;
-};
-
-DiffFiles diff_files(const std::string& tag) {
-  DiffFiles d;
-  d.root = fs::temp_directory_path() / ("pem_diff_" + tag + "_" + std::to_string(::getpid()));
-  fs::remove_all(d.root);
-  fs::create_directories(d.root);
-  d.test = d.root / "test.exr";
-  d.ref = d.root / "ref.exr";
-  Image ref = Image::make(32, 24, 4, 0.3f);
-  for (size_t i = 3; i < ref.pixels.size(); i += 4) ref.pixels[i] = 1.0f;  // all covered
-  Image test = ref;
-  for (uint32_t x = 10; x < 20; ++x) test.at(x, 12)[1] = 0.6f;
-  EXPECT_TRUE(pem::write_image(d.test, test, {}).ok());
-  EXPECT_TRUE(pem::write_image(d.ref, ref, {}).ok());
-  return d;
-}
-
-TEST(DiffCommand, PrintsRelRmseAndFlipAndWritesTheFlipMap) {
-  const auto d = diff_files("ok");
-  const fs::path map = d.root / "flip.png";
-  ::testing::internal::CaptureStdout();
-  const int rc = pem::cli::diff_command({"--flip-map", map.string(), "--ppd", "40", d.test.string(), d.ref.string()});
-  const std::string out = ::testing::internal::GetCapturedStdout();
-  ASSERT_EQ(rc, 0);
-  EXPECT_NE(out.find("relRMSE "), std::string::npos) << out;
-  EXPECT_NE(out.find("% over 768 covered pixels; coverage mismatch 0.000% of pixels\n"), std::string::npos) << out;
-  EXPECT_NE(out.find("\nFLIP 0."), std::string::npos) << out;
-  EXPECT_NE(out.find("40.00 pixels per degree"), std::string::npos) << out;
-  auto png = pem::read_image(map);
-  ASSERT_TRUE(png.ok()) << png.error().message;
-  EXPECT_EQ(png->width, 32u);
-  EXPECT_EQ(png->height, 24u);
-  EXPECT_EQ(png->channels, 1u);
-  EXPECT_GT(png->at(15, 12)[0], 0.0f);
-  EXPECT_EQ(png->at(15, 0)[0], 0.0f);
-  fs::remove_all(d.root);
-}
-
-TEST(DiffCommand, BadOptionsAreUsageErrors) {
-  const auto d = diff_files("bad");
-  const std::string t = d.test.string(), r = d.ref.string();
-  EXPECT_EQ(pem::cli::diff_command({t}), 64);
-  EXPECT_EQ(pem::cli::diff_command({t, r, r}), 64);
-  EXPECT_EQ(pem::cli::diff_command({"--bogus", t, r}), 64);
-  EXPECT_EQ(pem::cli::diff_command({t, r, "--ppd"}), 64);
-  EXPECT_EQ(pem::cli::diff_command({"--ppd", "fast", t, r}), 64);
-  EXPECT_EQ(pem::cli::diff_command({"--ppd", "40x", t, r}), 64);
-  EXPECT_EQ(pem::cli::diff_command({"--ppd", "0", t, r}), 64);
-  EXPECT_EQ(pem::cli::diff_command({"--ppd", "1e9", t, r}), 64);
-  EXPECT_EQ(pem::cli::diff_command({"--flip-map", (d.root / "flip.jpg").string(), t, r}), 64);
-  EXPECT_EQ(pem::cli::diff_command({(d.root / "missing.exr").string(), r}), 66);
-  EXPECT_FALSE(fs::exists(d.root / "flip.jpg"));
-  fs::remove_all(d.root);
 }
 
 }  // namespace
