@@ -1,4 +1,5 @@
-# The render-request schema and its parser, shared by the command line and the service.
+# The render-request schema and its parser, and the image diff gate (image_diff.hpp): what
+# the command line and the service share. Every .cpp here is part of it.
 file(GLOB api_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(pem_api STATIC ${api_sources})
 target_include_directories(pem_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

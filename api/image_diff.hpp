@@ -33,9 +33,11 @@ struct PercentileGate {
 struct DiffThresholds {
   std::optional<double> fail_mean = 0.05;  // fail when mean FLIP > this
   std::optional<double> warn_mean;         // warn when mean FLIP > this
-  std::optional<double> fail_percent;      // fail when more than this % of pixels have FLIP > pixel_threshold
+  std::optional<double> fail_percent;      // fail when over this % of pixels have FLIP > pixel_threshold
   double pixel_threshold = 0.37;
-  std::vector<PercentileGate> percentiles = {PercentileGate{}};  // each failed gate fails
+  // Each failed gate fails. One default PercentileGate, P99 <= 0.37 (a count, not a
+  // braced list: GCC 12 misreads an initializer_list here as maybe uninitialised).
+  std::vector<PercentileGate> percentiles = std::vector<PercentileGate>(1);
 };
 
 // Thresholds from JSON, every key optional (absent keys keep the defaults; null turns
@@ -52,7 +54,7 @@ struct DiffOptions {
 };
 
 // PNG (and other 8/16-bit files) are decoded from sRGB to linear and compared as LDR;
-// EXR is compared as linear HDR.
+// EXR (and Radiance .hdr) is compared as linear HDR.
 enum class DiffInputKind { Ldr, Hdr };
 
 struct FlipPercentile {
@@ -78,7 +80,7 @@ struct DiffMetrics {
   double rel_rmse = 0;       // rmse / mean reference value (0 when that mean is 0)
   double psnr = 0;           // dB for a peak of 1, as idiff; +infinity for identical images
   double max_abs_error = 0;  // largest |test - reference| of any RGB channel
-  FlipStats flip;            // LDR-FLIP: PNG pairs as decoded, EXR pairs as the neutral display shows them
+  FlipStats flip;            // LDR-FLIP: PNG pairs as decoded, EXR pairs through the neutral display
   std::optional<HdrFlipStats> hdr_flip;  // EXR pairs
 };
 
@@ -103,13 +105,15 @@ struct DiffReport {
 
 // Both images linear, 3 or 4 channels. The gate judges HDR-FLIP for Hdr pairs, LDR-FLIP
 // otherwise. SizeMismatch when the sizes differ; InvalidArgument for fewer than 3
-// channels, --mask-alpha without reference alpha, or a ppd outside flip.hpp's range.
+// channels, mask_alpha without reference alpha, a ppd outside flip.hpp's range or
+// thresholds out of range.
 Expected<DiffReport> diff_images(const Image& test, const Image& reference, DiffInputKind kind,
                                  const DiffOptions& options);
 
 // Reads both files and diffs them; the kind from their format (OpenEXR and Radiance
-// are Hdr, others Ldr; mixed kinds are Unsupported). An input that is missing is NotFound, one that cannot be
-// read or decoded is Io; each message names the file.
+// are Hdr, others Ldr; mixed kinds are Unsupported). Grey files compare as RGB. An
+// input that is missing is NotFound, one that cannot be read or decoded Io; each
+// message names the file.
 Expected<DiffReport> diff_files(const std::filesystem::path& test, const std::filesystem::path& reference,
                                 const DiffOptions& options);
 
