@@ -8,6 +8,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(PEM_WERROR "Treat compiler warnings as errors" $ENV{CI})
 option(PEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PEM_FUZZ "Build the libFuzzer targets (clang): everything instrumented for coverage, ASan and UBSan" OFF)
 
 add_library(pem_warnings INTERFACE)
 target_compile_options(pem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
@@ -18,6 +19,11 @@ if(PEM_WERROR)
 endif()
 if(PEM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(PEM_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -54,3 +60,6 @@ if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
 add_subdirectory(bench)
+if(PEM_FUZZ)
+  add_subdirectory(fuzz)
+endif()

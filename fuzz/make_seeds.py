@@ -1,0 +1,56 @@
+#!/usr/bin/env python3
+"""Seed corpora for the fuzz targets, from the malformed-input generator's valid and odd
+inputs and the shared assets' small files.
+
+    make_seeds.py OUT_DIR [SHARED_ASSETS]
+"""
+import json
+import os
+import shutil
+import struct
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def main():
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    out = sys.argv[1]
+    assets = sys.argv[2] if len(sys.argv) > 2 else os.path.join(HERE, "..", "..", "shared", "assets")
+    corpus = tempfile.mkdtemp(prefix="pem-seeds-")
+    subprocess.run([sys.executable, os.path.join(HERE, "..", "tests", "bad-input", "generate.py"), corpus], check=True,
+                   stdout=subprocess.DEVNULL)
+    with open(os.path.join(corpus, "manifest.json")) as f:
+        items = json.load(f)
+    targets = {"probe": "fuzz_probe", "scene": "fuzz_gltf", "request": "fuzz_render_request"}
+    for t in targets.values():
+        os.makedirs(os.path.join(out, t), exist_ok=True)
+    for i, item in enumerate(items):
+        with open(os.path.join(corpus, item["file"]), "rb") as f:
+            data = f.read()
+        if item["kind"] == "scene":
+            # fuzz_gltf's layout: a flag byte (1: GLB), the document's length, the document, a sidecar.
+            sidecar = b""
+            for s in item.get("sidecars", []):
+                with open(os.path.join(corpus, os.path.dirname(item["file"]), s), "rb") as f:
+                    sidecar = f.read()
+            if len(data) > 0xFFFF:
+                continue
+            data = bytes([1 if item["file"].endswith(".glb") else 0]) + struct.pack(">H", len(data)) + data + sidecar
+        with open(os.path.join(out, targets[item["kind"]], "%03d" % i), "wb") as f:
+            f.write(data)
+    probes = os.path.join(assets, "probes")
+    if os.path.isdir(probes):
+        for name in sorted(os.listdir(probes)):
+            path = os.path.join(probes, name)
+            if os.path.getsize(path) < 1 << 20:
+                shutil.copy(path, os.path.join(out, "fuzz_probe", "asset-" + name))
+    shutil.rmtree(corpus)
+    print("seeds in " + out)
+
+
+if __name__ == "__main__":
+    main()
