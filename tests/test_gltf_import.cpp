@@ -599,7 +599,8 @@ TEST_F(GltfImport, TruncatedGlbIsInvalidArgument) {
   auto scene = pem::import_gltf(dir_ / "broken.glb");
   ASSERT_FALSE(scene.ok());
   EXPECT_EQ(scene.error().code, ErrorCode::InvalidArgument);
-  EXPECT_NE(scene.error().message.find("Invalid glTF binary"), std::string::npos) << scene.error().message;
+  EXPECT_NE(scene.error().message.find("the header declares 100 bytes, the file has 21"), std::string::npos)
+      << scene.error().message;
 }
 
 // URIs that leave the glTF file's folder. The files they name exist (one folder up), so a

@@ -291,13 +291,9 @@ Expected<Scene> build_scene(const tinygltf::Model& model, const SceneLimits& lim
 
 Expected<Scene> import_file(const GltfFile& file, const SceneLimits& limits) {
   Scene scene;
-  // tinygltf reads any GLB version as 2; a container of another version has another layout.
-  if (file.binary && file.bytes.size() >= 8) {
-    const uint32_t version = uint32_t(file.bytes[4]) | uint32_t(file.bytes[5]) << 8 | uint32_t(file.bytes[6]) << 16 |
-                             uint32_t(file.bytes[7]) << 24;
-    if (version != 2)
-      return make_error(ErrorCode::Unsupported, "GLB container version " + std::to_string(version) + ": only version 2 can be read");
-  }
+  // Checked before tinygltf sees the bytes, malformed or not: it copies chunks by their
+  // declared lengths.
+  if (file.binary) PEM_CHECK(check_glb_container(file.bytes));
   const std::optional<nlohmann::json> document = gltf_json(file);
   if (!document) {
     // Malformed: tinygltf says how, with nothing on disk open to it.

@@ -147,6 +147,28 @@ Expected<GltfFile> read_gltf_file(const std::filesystem::path& file, uint64_t ma
   return out;
 }
 
+Status check_glb_container(const std::vector<uint8_t>& bytes) {
+  const auto bad = [](const std::string& why) { return make_error(ErrorCode::InvalidArgument, "GLB container: " + why); };
+  if (bytes.size() < 12) return bad("shorter than its 12-byte header");
+  const uint32_t version = read_u32(bytes, 4);
+  if (version != 2)
+    return make_error(ErrorCode::Unsupported, "GLB container version " + std::to_string(version) + ": only version 2 can be read");
+  const uint64_t length = read_u32(bytes, 8);
+  if (length != bytes.size())
+    return bad("the header declares " + std::to_string(length) + " bytes, the file has " + std::to_string(bytes.size()));
+  uint64_t at = 12;
+  for (int chunk = 0; at < length; ++chunk) {
+    if (length - at < 8) return bad("chunk " + std::to_string(chunk) + " has no room for its 8-byte header");
+    const uint64_t size = read_u32(bytes, size_t(at));
+    if (size > length - at - 8)
+      return bad("chunk " + std::to_string(chunk) + " declares " + std::to_string(size) + " bytes, past the file's end");
+    if (chunk == 0 && read_u32(bytes, size_t(at) + 4) != 0x4E4F534Au) return bad("the first chunk is not JSON");
+    at += 8 + size;
+  }
+  if (at == 12) return bad("no JSON chunk");
+  return ok_status();
+}
+
 std::optional<json> gltf_json(const GltfFile& file) {
   const uint8_t* first = file.bytes.data();
   const uint8_t* last = first + file.bytes.size();

@@ -22,6 +22,11 @@ struct GltfFile {
 // NotFound for a missing file, LimitExceeded above max_file_bytes, Io when reading fails.
 Expected<GltfFile> read_gltf_file(const std::filesystem::path& file, uint64_t max_file_bytes);
 
+// A GLB's header and chunks, each within the file as the header declares it: tinygltf
+// trusts the declared lengths. InvalidArgument naming what is wrong; Unsupported for a
+// version other than 2.
+Status check_glb_container(const std::vector<uint8_t>& bytes);
+
 // The JSON document (the GLB's JSON chunk); nullopt when the container or the JSON is
 // malformed, which tinygltf then reports in its own words.
 std::optional<nlohmann::json> gltf_json(const GltfFile& file);
