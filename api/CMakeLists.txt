@@ -3,3 +3,5 @@ file(GLOB api_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(pem_api STATIC ${api_sources})
 target_include_directories(pem_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pem_api PUBLIC pem_renderer pem_reference nlohmann_json::nlohmann_json PRIVATE pem_warnings)
+# Batch items hash the renderer's version with each request (--resume).
+target_compile_definitions(pem_api PRIVATE PEM_VERSION="${PROJECT_VERSION}")

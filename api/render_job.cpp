@@ -25,25 +25,17 @@
 #include "probe/default_sky.hpp"
 #include "embree_scene.hpp"
 #include "presets.hpp"
-#include "file_key.hpp"
 #include "reference_inputs.hpp"
 #include "reference_job.hpp"
 #include "region_visibility.hpp"
 #include "material_rule.hpp"
 #include "render_session.hpp"
 #include "session_probes.hpp"
+#include "session_scenes.hpp"
 #include "scene_inputs.hpp"
 
 namespace pem::api {
 namespace {
-
-// The overrides of spec/conventions.md act on the materials before upload: a mirror is
-// white, Lambert keeps the base colour; both ignore alpha.
-void apply_override(Scene& scene, MaterialOverride override) {
-  if (override != MaterialOverride::Mirror) return;
-  for (Material& m : scene.materials) m.base_color_factor = glm::vec4(1.0f);
-  std::fill(scene.colors.begin(), scene.colors.end(), glm::vec4(1.0f));
-}
 
 Direction world_direction(const Direction& probe_direction, Degrees rotation) {
   return world_to_probe(probe_direction, Degrees{-rotation.value});
@@ -78,35 +70,6 @@ KeptLights keep_contributing_lights(const ProbeLighting& lighting, const Image& 
   }
   kept.lighting.lights.produced = uint32_t(kept.lighting.lights.lights.size());
   return kept;
-}
-
-std::string scene_key(const std::string& path, MaterialOverride override) {
-  return "scene/override=" + std::to_string(int(override)) + "/" + file_key(path);
-}
-
-size_t mesh_bytes(const GpuMesh& m) {
-  size_t bytes = 0;
-  for (const gpu::Buffer* b : {&m.positions, &m.normals, &m.colors, &m.tangents, &m.uv0, &m.uv1, &m.indices,
-                               &m.materials, &m.textures, &m.texels})
-    bytes += size_t(b->size());
-  return bytes;
-}
-
-Expected<std::shared_ptr<const DeviceScene>> device_scene(RenderSession& session, const RenderRequest& request,
-                                                          const std::string& key) {
-  return session.scenes().get_or_build(key,
-                                       [&]() -> Expected<std::pair<std::shared_ptr<const DeviceScene>, size_t>> {
-    auto loaded = std::make_shared<DeviceScene>();
-    PEM_TRY(scene, load_scene(request.scene));
-    loaded->scene = std::move(scene);
-    apply_override(loaded->scene, request.material_override);
-    if (loaded->scene.triangle_count() > 0) {
-      PEM_TRY(mesh, upload_mesh(session.gpu(), loaded->scene));
-      loaded->mesh = std::move(mesh);
-    }
-    const size_t bytes = mesh_bytes(loaded->mesh) + loaded->scene.vertex_count() * 64 + loaded->scene.indices.size() * 4;
-    return std::pair<std::shared_ptr<const DeviceScene>, size_t>(std::move(loaded), bytes);
-  });
 }
 
 // The overrides (and a uniform glossiness) shade with the base colour only; otherwise the
@@ -171,7 +134,7 @@ class StageClock {
 };
 
 Expected<RenderResult> render_traced(RenderSession& session, const RenderRequest& request, const LoadedProbe& probe) {
-  PEM_TRY(loaded_scene, device_scene(session, request, scene_key(request.scene, request.material_override)));
+  PEM_TRY(loaded_scene, session_scene(session, request.scene, request.material_override));
   return render_reference_job(request, probe, loaded_scene->scene, material_shading(request));
 }
 
@@ -181,8 +144,8 @@ Expected<RenderResult> render_on_device(RenderSession& session, const RenderRequ
   StageClock clock(result.stages);
   const Image& probe_image = probe.image;
   result.notes.insert(result.notes.end(), probe.notes.begin(), probe.notes.end());
-  const std::string scene_id = scene_key(request.scene, request.material_override);
-  PEM_TRY(loaded_scene, device_scene(session, request, scene_id));
+  const std::string scene_id = scene_cache_key(request.scene, request.material_override);
+  PEM_TRY(loaded_scene, session_scene(session, request.scene, request.material_override));
   clock.mark("scene");
   const Scene& scene = loaded_scene->scene;
   for (auto& w : scene.warnings) result.notes.push_back("scene: " + w);
@@ -228,7 +191,8 @@ Expected<RenderResult> render_on_device(RenderSession& session, const RenderRequ
   params.split = request.light_split;
   params.pem.base_width = request.pem_width.value_or(256);
   params.pem.filter = request.pem_filter.value_or(PemFilter::Fast);
-  const GlossinessRange range = needed_glossiness(scene, inputs, shading.glossiness);
+  const GlossinessRange range = session.builds_every_pem_level() ? GlossinessRange{0.0, 1.0}
+                                                                  : needed_glossiness(scene, inputs, shading.glossiness);
   params.pem.min_glossiness = range.min;
   params.pem.max_glossiness = range.max;
   const std::string lighting_key = lighting_cache_key(probe.pixel_hash, params);
@@ -307,9 +271,10 @@ Expected<RenderResult> render(gpu::Context& ctx, const RenderRequest& request) {
   return render(*session, request);
 }
 
-Expected<std::vector<uint8_t>> encode_output(const Image& frame, const OutputOptions& output,
-                                             Background background) {
+Expected<std::vector<uint8_t>> encode_output(const Image& frame, const OutputOptions& output, Background background,
+                                             std::vector<std::pair<std::string, std::string>> text) {
   EncodeOptions options;
+  options.text = std::move(text);
   options.format = output.format;
   options.exr_half = output.half;
   options.png_bit_depth = output.bit_depth;

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/expected.hpp"
@@ -48,8 +49,8 @@ Expected<RenderResult> render(gpu::Context& ctx, const RenderRequest& request);
 
 // EXR: the linear frame unchanged, alpha = coverage. PNG: exposure, tone curve and sRGB,
 // 8 or 16 bits; alpha only where the background is transparent, since a viewer would
-// otherwise hide every background pixel.
-Expected<std::vector<uint8_t>> encode_output(const Image& frame, const OutputOptions& output,
-                                             Background background);
+// otherwise hide every background pixel. `text` is stored in the file (EncodeOptions::text).
+Expected<std::vector<uint8_t>> encode_output(const Image& frame, const OutputOptions& output, Background background,
+                                             std::vector<std::pair<std::string, std::string>> text = {});
 
 }  // namespace pem::api

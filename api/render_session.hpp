@@ -35,6 +35,9 @@ struct SessionOptions {
   size_t shadow_bytes = size_t(1) << 30;
   size_t light_set_bytes = size_t(16) << 20;
   std::optional<std::filesystem::path> disk_cache;  // the lighting cache's disk tier
+  // Build every glossiness level of a probe's stacks, not only those the frame's materials
+  // reach, so that one build serves every scene lit by that probe (batches of many scenes).
+  bool every_pem_level = false;
 };
 
 // A scene as imported (material override applied) and uploaded.
@@ -74,6 +77,7 @@ class RenderSession {
   LruCache<ShadowMaps>& shadows() { return shadows_; }
   // Made on first use: its pipeline's compilation is a large part of a small frame.
   Expected<const GBufferPass*> gbuffer_pass();
+  bool builds_every_pem_level() const { return every_pem_level_; }
   SessionStats stats() const {
     return {probes_.stats(), lighting_->stats(), scenes_.stats(), shadows_.stats(), light_sets_.stats()};
   }
@@ -85,13 +89,15 @@ class RenderSession {
         lighting_(std::move(lighting)),
         scenes_(options.scene_bytes),
         shadows_(options.shadow_bytes),
-        light_sets_(options.light_set_bytes) {}
+        light_sets_(options.light_set_bytes),
+        every_pem_level_(options.every_pem_level) {}
   gpu::Context* ctx_;
   LruCache<LoadedProbe> probes_;
   std::unique_ptr<LightingCache> lighting_;
   LruCache<DeviceScene> scenes_;
   LruCache<ShadowMaps> shadows_;
   LruCache<LightSet> light_sets_;
+  bool every_pem_level_;
   std::mutex gbuffer_mutex_;
   std::optional<GBufferPass> gbuffer_;
 };

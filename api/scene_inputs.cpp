@@ -1,11 +1,6 @@
 #include "scene_inputs.hpp"
 
-#include <algorithm>
-#include <cmath>
-#include <numbers>
-
-#include <glm/geometric.hpp>
-
+#include "named_view.hpp"
 #include "probe/default_sky.hpp"
 #include "scene/default_scene.hpp"
 #include "scene/gltf_import.hpp"
@@ -30,16 +25,7 @@ Expected<Scene> load_scene(const std::string& scene) {
   return import_gltf(scene);
 }
 
-Camera automatic_camera(const Bounds& bounds) {
-  if (bounds.empty()) return Camera{{0.0, 1.2, 5.0}, {0.0, 0.5, 0.0}, {0.0, 1.0, 0.0}, 40.0};
-  const glm::dvec3 lo(bounds.min), hi(bounds.max);
-  const glm::dvec3 centre = 0.5 * (lo + hi);
-  const double radius = std::max(0.5 * glm::length(hi - lo), 1e-9);
-  const double yfov = 40.0;
-  const double distance = 1.1 * radius / std::sin(0.5 * yfov * std::numbers::pi / 180.0);
-  const glm::dvec3 from = glm::normalize(glm::dvec3(0.55, 0.35, 0.75));
-  return Camera{centre + distance * from, centre, {0.0, 1.0, 0.0}, yfov};
-}
+Camera automatic_camera(const Bounds& bounds) { return framing_camera(bounds, NamedView::ThreeQuarter, 1.0); }
 
 Camera view_camera(const std::optional<Camera>& requested, const Scene& scene) {
   if (requested) return *requested;

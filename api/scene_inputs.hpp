@@ -21,7 +21,8 @@ Expected<Scene> load_scene(const std::string& scene);
 Camera view_camera(const std::optional<Camera>& requested, const Scene& scene);
 
 // Without an explicit or a scene camera: a 3/4 view from the front right, above, framing
-// the bounding sphere of the scene (or eye height above the origin for an empty scene).
+// the bounding sphere of the scene vertically (framing_camera's three-quarter view at aspect 1;
+// eye height above the origin for an empty scene).
 Camera automatic_camera(const Bounds& bounds);
 
 }  // namespace pem::api

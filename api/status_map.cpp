@@ -1,5 +1,7 @@
 #include "status_map.hpp"
 
+#include "batch_runner.hpp"
+
 namespace pem::api {
 
 int http_status(ErrorCode code) {
@@ -34,5 +36,11 @@ int exit_code(ErrorCode code) {
   }
   return 70;
 }
+
+int batch_exit_code(const BatchCounts& counts) { return counts.failed > 0 ? 1 : 0; }
+
+// As a shell's own usage errors are (2), not EX_USAGE: a wrapper tells "fix the manifest"
+// from "some items failed" by one small code each.
+int batch_usage_exit_code() { return 2; }
 
 }  // namespace pem::api

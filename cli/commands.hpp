@@ -13,6 +13,8 @@ using Args = std::vector<std::string>;
 // The whole command line after the program's name: the command and its arguments.
 int pemrender_command(const Args& command_line);
 int render_command(const Args& args);
+// Many renders in one process: batch_command.cpp over api/batch_runner.hpp.
+int batch_command(const Args& args);
 int devices_command(const Args& args);
 int probe_command(const Args& args);
 int diff_command(const Args& args);

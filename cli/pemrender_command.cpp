@@ -10,6 +10,8 @@ constexpr const char* kCommands =
     "commands:\n"
     "  serve     the HTTP rendering service (pemrender serve --help)\n"
     "  render    render a request to PNG and/or EXR (pemrender render --help)\n"
+    "  batch     render a manifest of requests, or a folder of scenes from named views,\n"
+    "            in one process (pemrender batch --help)\n"
     "  probe     inspect a probe: statistics and median-cut lights (pemrender probe --help)\n"
     "  diff      relative RMSE and mean FLIP of a render against a reference image, over\n"
     "            covered pixels (pemrender diff --help)\n"
@@ -24,7 +26,8 @@ namespace pem::cli {
 
 int pemrender_command(const Args& command_line) {
   using Command = int (*)(const Args&);
-  const std::map<std::string, Command> commands{{"render", render_command}, {"probe", probe_command},
+  const std::map<std::string, Command> commands{{"render", render_command}, {"batch", batch_command},
+                                                {"probe", probe_command},
                                                 {"diff", diff_command},     {"serve", serve_command},
                                                 {"devices", devices_command}};
   // A command's own --help and errors are its own: only what comes before one is parsed here.
@@ -36,7 +39,7 @@ int pemrender_command(const Args& command_line) {
   std::string command;
   bool version = false;
   app.add_flag("--version", version, "print the version");
-  app.add_option("command", command, "serve, render, probe, diff, devices or help");
+  app.add_option("command", command, "serve, render, batch, probe, diff, devices or help");
   app.footer(kCommands);
   if (auto done = parse_command_line(app, command_line)) return *done;
   if (version) {

@@ -1,4 +1,5 @@
-// Every command answers --help with its usage (exit 0) and a usage error with exit 64.
+// Every command answers --help with its usage (exit 0) and a usage error with exit 64
+// (batch: 2, its own contract).
 #include <string>
 #include <vector>
 
@@ -37,6 +38,14 @@ TEST(CliUsage, RenderCameraWithTooFewNumbersIsAUsageError) {
 TEST(CliUsage, RenderFractionalLightsAreRefusedByTheRequestParser) {
   EXPECT_EQ(pemrender_command({"render", "--lights", "2.5", "-o", "x.png"}), 64);
 }
+
+TEST(CliUsage, BatchHelpPrintsItsUsage) { EXPECT_TRUE(prints_usage({"batch", "--help"}, "pemrender batch")); }
+// A batch's usage errors are 2, so a wrapper tells them from failed items (1).
+TEST(CliUsage, BatchUnknownFlagIsAUsageErrorOfTwo) { EXPECT_EQ(pemrender_command({"batch", "--bogus", "m.jsonl"}), 2); }
+TEST(CliUsage, BatchManifestWithScenesIsAUsageErrorOfTwo) {
+  EXPECT_EQ(pemrender_command({"batch", "m.jsonl", "--scenes", "d", "--out-dir", "o"}), 2);
+}
+TEST(CliUsage, BatchZeroJobsIsAUsageErrorOfTwo) { EXPECT_EQ(pemrender_command({"batch", "--jobs", "0", "m.jsonl"}), 2); }
 
 TEST(CliUsage, ProbeHelpPrintsItsUsage) { EXPECT_TRUE(prints_usage({"probe", "--help"}, "pemrender probe")); }
 TEST(CliUsage, ProbeWithoutASubcommandIsAUsageError) { EXPECT_EQ(pemrender_command({"probe"}), 64); }

@@ -48,6 +48,26 @@ TEST_F(GpuTest, SessionFrameEqualsAFreshRenderOfTheSameRequest) {
   EXPECT_EQ(cached->frame.pixels, fresh->frame.pixels);
 }
 
+// More levels only add levels no material reaches: the frame is the same, bit for bit,
+// and one build serves materials of every glossiness.
+TEST_F(GpuTest, ASessionBuildingEveryPemLevelRendersTheSameFramesFromOneBuild) {
+  pem::api::SessionOptions every;
+  every.every_pem_level = true;
+  auto needed = pem::api::RenderSession::create(gpu());
+  auto all = pem::api::RenderSession::create(gpu(), every);
+  ASSERT_TRUE(needed.ok() && all.ok());
+  for (auto override : {pem::api::MaterialOverride::None, pem::api::MaterialOverride::Lambert}) {
+    auto request = view(0.0);
+    request.material_override = override;
+    const auto a = pem::api::render(**needed, request);
+    const auto b = pem::api::render(**all, request);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_EQ(a->frame.pixels, b->frame.pixels);
+  }
+  EXPECT_EQ((*needed)->stats().lighting.builds, 2u);
+  EXPECT_EQ((*all)->stats().lighting.builds, 1u);
+}
+
 TEST_F(GpuTest, AnotherShadowMapSizeRendersNewMaps) {
   auto session = pem::api::RenderSession::create(gpu());
   ASSERT_TRUE(session.ok());

@@ -225,6 +225,7 @@ OIIO::ImageSpec make_spec(const Image& image, const EncodeOptions& options) {
   } else {
     spec.attribute("compression", "zip");
   }
+  for (const auto& [name, value] : options.text) spec.attribute(name, value);
   return spec;
 }
 
@@ -282,6 +283,15 @@ Expected<Image> read_image(const std::filesystem::path& path) {
   if (!in) return make_error(ErrorCode::InvalidArgument, path.string() + ": " + OIIO::geterror());
   PEM_TRY(file, read_pixels(*in, path.string()));
   return std::move(file.image);
+}
+
+Expected<std::optional<std::string>> read_image_text(const std::filesystem::path& path, const std::string& name) {
+  PEM_CHECK(check_exists(path));
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) return make_error(ErrorCode::InvalidArgument, path.string() + ": " + OIIO::geterror());
+  const OIIO::ParamValue* value = in->spec().find_attribute(name, OIIO::TypeDesc::STRING);
+  if (!value) return std::optional<std::string>();
+  return std::optional<std::string>(value->get_string());
 }
 
 }  // namespace pem

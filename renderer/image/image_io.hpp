@@ -3,8 +3,10 @@
 // both work, so the service can send images without temporary files.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/expected.hpp"
@@ -47,6 +49,9 @@ struct EncodeOptions {
   ImageFormat format = ImageFormat::Exr;
   bool exr_half = false;    // EXR: half instead of float32
   int png_bit_depth = 8;    // PNG: 8 or 16
+  // Named strings stored with the pixels (PNG tEXt chunks, EXR header attributes), so a
+  // file can say what made it.
+  std::vector<std::pair<std::string, std::string>> text;
 };
 
 // Encodes an image whose values are already what the file should hold: linear radiance
@@ -60,5 +65,9 @@ Status write_image(const std::filesystem::path& path, const Image& image, const 
 // keeping the file's channel count and its values as stored (colour is never multiplied
 // by alpha); 8/16-bit files come back as code / maxval.
 Expected<Image> read_image(const std::filesystem::path& path);
+
+// The named string encode_image stored in a file, or nothing where the file has none;
+// reads the header, not the pixels. NotFound for a missing file.
+Expected<std::optional<std::string>> read_image_text(const std::filesystem::path& path, const std::string& name);
 
 }  // namespace pem
