@@ -37,6 +37,10 @@ nlohmann::json batch_event_json(const BatchEvent& event) {
                    {"target", vec3_json(event.camera->target)},
                    {"up", vec3_json(event.camera->up)},
                    {"yfov_deg", event.camera->yfov_deg}};
+  if (!event.stages.empty()) {
+    j["stages_ms"] = nlohmann::json::object();
+    for (const auto& stage : event.stages) j["stages_ms"][stage.stage] = stage.seconds * 1e3;
+  }
   if (event.error) j["error"] = {{"code", to_string(event.error->code)}, {"message", event.error->message}};
   return j;
 }

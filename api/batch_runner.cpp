@@ -7,31 +7,43 @@
 
 #include "batch_output.hpp"
 #include "named_view.hpp"
-#include "render_job.hpp"
 #include "scene_inputs.hpp"
 #include "session_scenes.hpp"
 
 namespace pem::api {
 namespace {
 
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
 struct Rendered {
   Camera camera;
   std::vector<std::string> notes;
+  std::vector<StageTime> stages;
   std::vector<gpu::ValidationMessage> validation;
 };
 
 // The scene comes through the session first: a view needs its bounds, and the render
 // that follows finds it loaded.
 Expected<Rendered> render_item(RenderSession& session, const BatchItem& item) {
+  auto mark = std::chrono::steady_clock::now();
   PEM_TRY(scene, session_scene(session, item.request.scene, item.request.material_override));
+  const double scene_seconds = seconds_since(mark);
   RenderRequest request = item.request;
   request.camera = item.view ? framing_camera(scene->scene.bounds, *item.view, double(request.width) / request.height)
                              : view_camera(request.camera, scene->scene);
   PEM_TRY(result, render(session, request));
+  for (StageTime& stage : result.stages)
+    if (stage.stage == "scene") stage.seconds += scene_seconds;
+  mark = std::chrono::steady_clock::now();
   PEM_TRY(bytes, encode_output(result.frame, request.output, request.background,
                                {{kRequestHashText, item.request_hash}}));
+  result.stages.push_back({"encode", seconds_since(mark)});
+  mark = std::chrono::steady_clock::now();
   PEM_CHECK(write_output_atomically(item.output, bytes));
-  return Rendered{*request.camera, std::move(result.notes), std::move(result.validation)};
+  result.stages.push_back({"write", seconds_since(mark)});
+  return Rendered{*request.camera, std::move(result.notes), std::move(result.stages), std::move(result.validation)};
 }
 
 class Batch {
@@ -63,10 +75,6 @@ class Batch {
     return counts_;
   }
 
-  static double seconds_since(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-  }
-
  private:
   const std::vector<BatchItem>& items_;
   const BatchProgress& progress_;
@@ -86,10 +94,11 @@ void run_items(RenderSession& session, Batch& batch, const BatchOptions& options
     const auto start = std::chrono::steady_clock::now();
     auto rendered = render_item(session, *item);
     BatchEvent event{rendered.ok() ? BatchEventKind::Done : BatchEventKind::Failed, item};
-    event.item_seconds = Batch::seconds_since(start);
+    event.item_seconds = seconds_since(start);
     if (rendered.ok()) {
       event.camera = rendered->camera;
       event.notes = std::move(rendered->notes);
+      event.stages = std::move(rendered->stages);
       event.validation = std::move(rendered->validation);
     } else {
       event.error = rendered.error();

@@ -16,6 +16,7 @@
 #include "core/expected.hpp"
 #include "frame/camera.hpp"
 #include "gpu/validation_scope.hpp"
+#include "render_job.hpp"
 #include "render_session.hpp"
 
 namespace pem::api {
@@ -41,6 +42,7 @@ struct BatchEvent {
   std::optional<Error> error;    // Failed: why
   std::optional<Camera> camera;  // Done: the camera it was seen through
   std::vector<std::string> notes;                  // Done: what the render did to its inputs
+  std::vector<StageTime> stages;                   // Done: where its time went, encode and write last
   std::vector<gpu::ValidationMessage> validation;  // Done: the validation layer on its calls
 };
 

@@ -191,10 +191,11 @@ Expected<RenderResult> render_on_device(RenderSession& session, const RenderRequ
   params.split = request.light_split;
   params.pem.base_width = request.pem_width.value_or(256);
   params.pem.filter = request.pem_filter.value_or(PemFilter::Fast);
-  const GlossinessRange range = session.builds_every_pem_level() ? GlossinessRange{0.0, 1.0}
-                                                                  : needed_glossiness(scene, inputs, shading.glossiness);
-  params.pem.min_glossiness = range.min;
-  params.pem.max_glossiness = range.max;
+  const GlossinessRange range = needed_glossiness(scene, inputs, shading.glossiness);
+  shading.min_glossiness = range.min;
+  shading.max_glossiness = range.max;
+  params.pem.min_glossiness = session.builds_every_pem_level() ? 0.0 : range.min;
+  params.pem.max_glossiness = session.builds_every_pem_level() ? 1.0 : range.max;
   const std::string lighting_key = lighting_cache_key(probe.pixel_hash, params);
   bool stacks_built = false;
   PEM_TRY(built, session.lighting().get(ctx, probe_image, lighting_key, params, &stacks_built));

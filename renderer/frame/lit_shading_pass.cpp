@@ -17,6 +17,7 @@
 #include "gpu/buffer.hpp"
 #include "gpu/compute_kernel.hpp"
 #include "gpu/probe_buffers.hpp"
+#include "pem/pem_levels.hpp"
 #include "shaders/shade_lit.comp.h"
 
 namespace pem {
@@ -120,12 +121,18 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
   }
 
   // Every stack has the same built levels (one set of build parameters); the shader blends
-  // between them per pixel, so it gets all of them and their blend variances.
+  // between them per pixel, so it gets all of those the glossiness range needs and their
+  // blend variances.
   std::vector<float> variance;
   std::vector<size_t> built;
+  std::vector<bool> needed;
+  if (!stacks.empty()) {
+    PEM_TRY(layout, pem_layout(lighting.pems.params.base_width));
+    needed = pem_needed_levels(layout, shading.min_glossiness, shading.max_glossiness);
+  }
   if (!stacks.empty())
     for (size_t k = 0; k < stacks[0].levels.size(); ++k)
-      if (stacks[0].levels[k].built()) {
+      if (stacks[0].levels[k].built() && k < needed.size() && needed[k]) {
         built.push_back(k);
         variance.push_back(float(pem_blend_variance(stacks[0].levels[k].glossiness, stacks[0].levels[k].height)));
       }

@@ -24,6 +24,11 @@ struct ShadingOptions {
   Degrees rotation{0.0};
   Background background = Background::Probe;
   std::array<float, 3> background_colour{0, 0, 0};
+  // The glossiness the G-buffer's materials reach: only the stack levels this range needs
+  // (pem_needed_levels) go to the device, so stacks built with more levels (a batch's, one
+  // build for every scene) cost a frame no more than stacks built for it.
+  double min_glossiness = 0.0;
+  double max_glossiness = 1.0;
 };
 
 // `maps` holds one shadow map per light of `lighting`, in order (none for no lights:

@@ -1,0 +1,169 @@
+#!/usr/bin/env bash
+# Batch benchmark (docs/performance.md, "Batches"): COUNT thumbnails at 256², one probe,
+# six named views per scene, made three ways, each from cold:
+#   batch     one `pemrender batch` process over a manifest (at each --jobs of JOBS)
+#   separate  one `pemrender render` process per thumbnail, one after another
+#   service   `pemrender serve` on 127.0.0.1, the probe and each scene uploaded once, one
+#             POST /v1/renders per thumbnail, CLIENTS requests at a time (a fresh service each)
+# The cameras of the separate renders and the service come from the batch's JSON events,
+# so all three render the same frames. Prints one JSON line per run and writes them to
+# WORK/results.jsonl.
+#
+#   bench/batch/run_batch_bench.sh [BUILD_DIR] [WORK_DIR] [JOBS] [CLIENTS]
+#   PEM_BENCH_SCENES=public (default: the public scenes) | helmet (copies of DamagedHelmet.glb)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+build=$(realpath "${1:-build}")
+work=${2:-/tmp/pem-batch-bench}
+jobs_list=${3:-"1 2 3"}
+clients_list=${4:-"1 2"}
+rounds=${5:-1}
+count=${PEM_BENCH_COUNT:-100}
+port=${PEM_BENCH_PORT:-18490}
+assets=$(realpath ../shared/assets)
+probe=$assets/probes/venice.hdr
+pemrender=$build/cli/pemrender
+views="front back left right top three-quarter"
+
+rm -rf "$work"
+mkdir -p "$work"/{requests,bodies,separate,service}
+work=$(realpath "$work")
+now() { date +%s.%N; }
+since() { python3 -c "import sys; print(round($(now) - $1, 2))"; }
+
+case ${PEM_BENCH_SCENES:-public} in
+  public)
+    scenes=()
+    for s in DamagedHelmet/glTF-Binary/DamagedHelmet.glb Suzanne/glTF/Suzanne.gltf \
+             MetalRoughSpheresNoTextures/glTF-Binary/MetalRoughSpheresNoTextures.glb SpherePlane/SpherePlane.gltf \
+             MirrorSphere/MirrorSphere.gltf BoxTextured/glTF-Binary/BoxTextured.glb Box/glTF-Binary/Box.glb \
+             BoxInterleaved/glTF-Binary/BoxInterleaved.glb MultiUVTest/glTF-Binary/MultiUVTest.glb \
+             OrientationTest/glTF-Binary/OrientationTest.glb SimpleSparseAccessor/glTF/SimpleSparseAccessor.gltf \
+             TextureCoordinateTest/glTF-Binary/TextureCoordinateTest.glb \
+             TextureTransformTest/glTF/TextureTransformTest.gltf Triangle/glTF/Triangle.gltf \
+             TriangleWithoutIndices/glTF/TriangleWithoutIndices.gltf UnlitTest/glTF-Binary/UnlitTest.glb \
+             DamagedHelmet/glTF/DamagedHelmet.gltf; do
+      scenes+=("$assets/scenes/$s")
+    done ;;
+  helmet)
+    mkdir -p "$work/helmets"
+    scenes=()
+    for i in $(seq -w 1 $(( (count + 5) / 6 ))); do
+      cp "$assets/scenes/DamagedHelmet/glTF-Binary/DamagedHelmet.glb" "$work/helmets/helmet-$i.glb"
+      scenes+=("$work/helmets/helmet-$i.glb")
+    done ;;
+  *) echo "PEM_BENCH_SCENES must be public or helmet" >&2; exit 2 ;;
+esac
+
+# The manifest: each scene from each view, the first COUNT of them.
+n=0
+for s in "${scenes[@]}"; do
+  for v in $views; do
+    [ "$n" -lt "$count" ] || break 2
+    printf '{"scene": "%s", "probe": "%s", "width": 256, "height": 256, "view": "%s", "output": "batch/%03d.png"}\n' \
+      "$s" "$probe" "$v" "$n" >> "$work/manifest.jsonl"
+    n=$((n + 1))
+  done
+done
+
+record() { echo "$1" | tee -a "$work/results.jsonl"; }
+
+for round in $(seq "$rounds"); do
+  for j in $jobs_list; do
+    rm -rf "$work/batch"
+    start=$(now)
+    "$pemrender" batch --jobs "$j" --json "$work/manifest.jsonl" > "$work/events-$j.jsonl" 2> "$work/batch-$j.log" || true
+    seconds=$(since "$start")
+    done_count=$(grep -c '"event":"done"' "$work/events-$j.jsonl" || true)
+    record "{\"run\":\"batch\",\"round\":$round,\"jobs\":$j,\"items\":$n,\"done\":$done_count,\"seconds\":$seconds}"
+  done
+done
+# The last run's outputs are the reference the other two ways are compared with.
+identical() {
+  python3 - "$work/batch" "$1" <<'PY'
+import os, struct, sys
+def image_data(path):
+    data, pos, out = open(path, "rb").read(), 8, b""
+    while pos < len(data):
+        size, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        if kind == b"IDAT":
+            out += data[pos + 8:pos + 8 + size]
+        pos += 12 + size
+    return out
+reference, other = sys.argv[1], sys.argv[2]
+print(sum(os.path.exists(f"{other}/{name}") and image_data(f"{reference}/{name}") == image_data(f"{other}/{name}")
+          for name in os.listdir(reference)))
+PY
+}
+
+# Each item as a request of its own, with the camera the batch framed it with.
+first_jobs=${jobs_list%% *}
+python3 - "$work" "$first_jobs" <<'PY'
+import json, sys
+work, jobs = sys.argv[1], sys.argv[2]
+items = [json.loads(l) for l in open(f"{work}/manifest.jsonl")]
+for line in open(f"{work}/events-{jobs}.jsonl"):
+    e = json.loads(line)
+    if e["event"] != "done":
+        continue
+    item = items[e["index"]]
+    request = {k: item[k] for k in ("scene", "probe", "width", "height")}
+    request["camera"] = e["camera"]
+    json.dump(request, open(f"{work}/requests/{e['index']:03d}.json", "w"))
+PY
+
+start=$(now)
+for r in "$work"/requests/*.json; do
+  "$pemrender" render --request "$r" -o "$work/separate/$(basename "$r" .json).png" 2>> "$work/separate.log" || true
+done
+seconds=$(since "$start")
+record "{\"run\":\"separate\",\"items\":$(ls "$work"/requests | wc -l),\"done\":$(ls "$work"/separate | wc -l),\"identical\":$(identical "$work/separate"),\"seconds\":$seconds}"
+
+# A .glb is one body; a .gltf goes with every file of its folder, each part named by its URI.
+upload_scene() {
+  if [[ $1 == *.glb ]]; then
+    curl -sf -H 'Content-Type: model/gltf-binary' --data-binary @"$1" "http://127.0.0.1:$port/v1/scenes"
+  else
+    local parts=()
+    for f in "$(dirname "$1")"/*; do
+      case $f in *.gltf|*.bin|*.png|*.jpg|*.jpeg) parts+=(-F "$(basename "$f")=@$f") ;; esac
+    done
+    curl -sf "${parts[@]}" "http://127.0.0.1:$port/v1/scenes"
+  fi
+}
+id_of() { sed -n 's/.*"id" *: *"\([^"]*\)".*/\1/p'; }
+
+for c in $clients_list; do
+  rm -rf "$work/service" "$work/cache-$c"
+  mkdir -p "$work/service"
+  start=$(now)
+  "$pemrender" serve --listen "127.0.0.1:$port" --cache-dir "$work/cache-$c" >/dev/null 2> "$work/serve-$c.log" &
+  server=$!
+  trap 'kill $server 2>/dev/null || true' EXIT
+  for _ in $(seq 200); do curl -sf "http://127.0.0.1:$port/healthz" >/dev/null && break; sleep 0.05; done
+  probe_id=$(curl -sf -H 'Content-Type: image/vnd.radiance' --data-binary @"$probe" "http://127.0.0.1:$port/v1/probes" | id_of)
+  : > "$work/scene-ids"
+  for s in $(python3 -c 'import json,sys; print("\n".join(sorted({json.loads(l)["scene"] for l in open(sys.argv[1])})))' \
+             "$work/manifest.jsonl"); do
+    echo "$s $(upload_scene "$s" | id_of)" >> "$work/scene-ids"
+  done
+  python3 - "$work" "$probe_id" <<'PY'
+import glob, json, os, sys
+work, probe_id = sys.argv[1], sys.argv[2]
+ids = dict(line.split() for line in open(f"{work}/scene-ids"))
+for path in glob.glob(f"{work}/requests/*.json"):
+    r = json.load(open(path))
+    r["scene"], r["probe"] = ids[r["scene"]], probe_id
+    json.dump(r, open(f"{work}/bodies/{os.path.basename(path)}", "w"))
+PY
+  renders_start=$(now)
+  ls "$work"/bodies/*.json | xargs -P "$c" -I{} sh -c \
+    'curl -sf -o "$1/service/$(basename "$2" .json).png" -H "Content-Type: application/json" --data-binary @"$2" \
+       "http://127.0.0.1:$3/v1/renders" || echo "failed: $2" >&2' _ "$work" {} "$port"
+  renders=$(since "$renders_start")
+  seconds=$(since "$start")
+  kill -TERM $server
+  wait $server || true
+  trap - EXIT
+  record "{\"run\":\"service\",\"clients\":$c,\"items\":$(ls "$work"/bodies | wc -l),\"done\":$(ls "$work"/service | wc -l),\"identical\":$(identical "$work/service"),\"seconds\":$seconds,\"renders_seconds\":$renders}"
+done
