@@ -54,9 +54,11 @@ Expected<OutputField> output_field(const json& item) {
   out.path = path;
   PEM_TRY(format, format_of_extension(out.path));
   const std::string name = format == ImageFormat::Png ? "png" : "exr";
-  if (out.options.contains("format") && out.options["format"] != name)
-    return item_error("output.format", out.options["format"].dump() + " disagrees with the extension of '" + path + "'");
-  out.options["format"] = name;
+  // A format that is neither is left for the request parser to name.
+  const json& given = out.options.contains("format") ? out.options["format"] : json(name);
+  if (given != name && (given == "png" || given == "exr"))
+    return item_error("output.format", given.dump() + " disagrees with the extension of '" + path + "'");
+  if (!out.options.contains("format")) out.options["format"] = name;
   return out;
 }
 

@@ -39,8 +39,8 @@ int exit_code(ErrorCode code) {
 
 int batch_exit_code(const BatchCounts& counts) { return counts.failed > 0 ? 1 : 0; }
 
-// As a shell's own usage errors are (2), not EX_USAGE: a wrapper tells "fix the manifest"
-// from "some items failed" by one small code each.
+// 2, as shells give a usage error, beside 1 for failed items: a wrapper tells "fix the
+// manifest" from "retry some items" without a table of sysexits.
 int batch_usage_exit_code() { return 2; }
 
 }  // namespace pem::api

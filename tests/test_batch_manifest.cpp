@@ -84,6 +84,11 @@ TEST(BatchManifest, AFormatThatDisagreesWithTheExtensionIsBad) {
             std::string::npos);
 }
 
+TEST(BatchManifest, AnUnknownFormatIsNamedByTheRequestParser) {
+  EXPECT_NE(error_of("{\"output\": {\"path\": \"a.png\", \"format\": \"jpg\"}}").find("request.output.format"),
+            std::string::npos);
+}
+
 TEST(BatchManifest, AViewIsReadAndAnUnknownOneIsBad) {
   const auto items = parse_batch_manifest("{\"output\": \"a.png\", \"view\": \"top\"}", kFolder);
   ASSERT_TRUE(items.ok()) << items.error().message;

@@ -6,10 +6,12 @@
 #   service   `pemrender serve` on 127.0.0.1, the probe and each scene uploaded once, one
 #             POST /v1/renders per thumbnail, CLIENTS requests at a time (a fresh service each)
 # The cameras of the separate renders and the service come from the batch's JSON events,
-# so all three render the same frames. Prints one JSON line per run and writes them to
-# WORK/results.jsonl.
+# so all three render the same frames. The whole sequence runs ROUNDS times, since the
+# shared machine's speed drifts over minutes: compare runs within a round. Prints one JSON
+# line per run, with how many outputs have the batch's pixels (the PNGs' image data
+# compared), and writes them to WORK/results.jsonl.
 #
-#   bench/batch/run_batch_bench.sh [BUILD_DIR] [WORK_DIR] [JOBS] [CLIENTS]
+#   bench/batch/run_batch_bench.sh [BUILD_DIR] [WORK_DIR] [JOBS] [CLIENTS] [ROUNDS]
 #   PEM_BENCH_SCENES=public (default: the public scenes) | helmet (copies of DamagedHelmet.glb)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -68,7 +70,7 @@ done
 
 record() { echo "$1" | tee -a "$work/results.jsonl"; }
 
-for round in $(seq "$rounds"); do
+run_batches() {
   for j in $jobs_list; do
     rm -rf "$work/batch"
     start=$(now)
@@ -77,8 +79,9 @@ for round in $(seq "$rounds"); do
     done_count=$(grep -c '"event":"done"' "$work/events-$j.jsonl" || true)
     record "{\"run\":\"batch\",\"round\":$round,\"jobs\":$j,\"items\":$n,\"done\":$done_count,\"seconds\":$seconds}"
   done
-done
-# The last run's outputs are the reference the other two ways are compared with.
+}
+
+# How many of the outputs in folder $1 have the latest batch's pixels.
 identical() {
   python3 - "$work/batch" "$1" <<'PY'
 import os, struct, sys
@@ -97,8 +100,8 @@ PY
 }
 
 # Each item as a request of its own, with the camera the batch framed it with.
-first_jobs=${jobs_list%% *}
-python3 - "$work" "$first_jobs" <<'PY'
+write_requests() {
+  python3 - "$work" "${jobs_list%% *}" <<'PY'
 import json, sys
 work, jobs = sys.argv[1], sys.argv[2]
 items = [json.loads(l) for l in open(f"{work}/manifest.jsonl")]
@@ -111,13 +114,18 @@ for line in open(f"{work}/events-{jobs}.jsonl"):
     request["camera"] = e["camera"]
     json.dump(request, open(f"{work}/requests/{e['index']:03d}.json", "w"))
 PY
+}
 
-start=$(now)
-for r in "$work"/requests/*.json; do
-  "$pemrender" render --request "$r" -o "$work/separate/$(basename "$r" .json).png" 2>> "$work/separate.log" || true
-done
-seconds=$(since "$start")
-record "{\"run\":\"separate\",\"items\":$(ls "$work"/requests | wc -l),\"done\":$(ls "$work"/separate | wc -l),\"identical\":$(identical "$work/separate"),\"seconds\":$seconds}"
+run_separate() {
+  rm -rf "$work/separate"
+  mkdir -p "$work/separate"
+  start=$(now)
+  for r in "$work"/requests/*.json; do
+    "$pemrender" render --request "$r" -o "$work/separate/$(basename "$r" .json).png" 2>> "$work/separate.log" || true
+  done
+  seconds=$(since "$start")
+  record "{\"run\":\"separate\",\"round\":$round,\"items\":$(ls "$work"/requests | wc -l),\"done\":$(ls "$work"/separate | wc -l),\"identical\":$(identical "$work/separate"),\"seconds\":$seconds}"
+}
 
 # A .glb is one body; a .gltf goes with every file of its folder, each part named by its URI.
 upload_scene() {
@@ -133,21 +141,23 @@ upload_scene() {
 }
 id_of() { sed -n 's/.*"id" *: *"\([^"]*\)".*/\1/p'; }
 
-for c in $clients_list; do
-  rm -rf "$work/service" "$work/cache-$c"
-  mkdir -p "$work/service"
-  start=$(now)
-  "$pemrender" serve --listen "127.0.0.1:$port" --cache-dir "$work/cache-$c" >/dev/null 2> "$work/serve-$c.log" &
-  server=$!
-  trap 'kill $server 2>/dev/null || true' EXIT
-  for _ in $(seq 200); do curl -sf "http://127.0.0.1:$port/healthz" >/dev/null && break; sleep 0.05; done
-  probe_id=$(curl -sf -H 'Content-Type: image/vnd.radiance' --data-binary @"$probe" "http://127.0.0.1:$port/v1/probes" | id_of)
-  : > "$work/scene-ids"
-  for s in $(python3 -c 'import json,sys; print("\n".join(sorted({json.loads(l)["scene"] for l in open(sys.argv[1])})))' \
-             "$work/manifest.jsonl"); do
-    echo "$s $(upload_scene "$s" | id_of)" >> "$work/scene-ids"
-  done
-  python3 - "$work" "$probe_id" <<'PY'
+# A fresh service for each concurrency, so no run finds another's results cached.
+run_service() {
+  for c in $clients_list; do
+    rm -rf "$work/service" "$work/cache-$c"
+    mkdir -p "$work/service"
+    start=$(now)
+    "$pemrender" serve --listen "127.0.0.1:$port" --cache-dir "$work/cache-$c" >/dev/null 2> "$work/serve-$c.log" &
+    server=$!
+    trap 'kill $server 2>/dev/null || true' EXIT
+    for _ in $(seq 200); do curl -sf "http://127.0.0.1:$port/healthz" >/dev/null && break; sleep 0.05; done
+    probe_id=$(curl -sf -H 'Content-Type: image/vnd.radiance' --data-binary @"$probe" "http://127.0.0.1:$port/v1/probes" | id_of)
+    : > "$work/scene-ids"
+    for s in $(python3 -c 'import json,sys; print("\n".join(sorted({json.loads(l)["scene"] for l in open(sys.argv[1])})))' \
+               "$work/manifest.jsonl"); do
+      echo "$s $(upload_scene "$s" | id_of)" >> "$work/scene-ids"
+    done
+    python3 - "$work" "$probe_id" <<'PY'
 import glob, json, os, sys
 work, probe_id = sys.argv[1], sys.argv[2]
 ids = dict(line.split() for line in open(f"{work}/scene-ids"))
@@ -156,14 +166,22 @@ for path in glob.glob(f"{work}/requests/*.json"):
     r["scene"], r["probe"] = ids[r["scene"]], probe_id
     json.dump(r, open(f"{work}/bodies/{os.path.basename(path)}", "w"))
 PY
-  renders_start=$(now)
-  ls "$work"/bodies/*.json | xargs -P "$c" -I{} sh -c \
-    'curl -sf -o "$1/service/$(basename "$2" .json).png" -H "Content-Type: application/json" --data-binary @"$2" \
-       "http://127.0.0.1:$3/v1/renders" || echo "failed: $2" >&2' _ "$work" {} "$port"
-  renders=$(since "$renders_start")
-  seconds=$(since "$start")
-  kill -TERM $server
-  wait $server || true
-  trap - EXIT
-  record "{\"run\":\"service\",\"clients\":$c,\"items\":$(ls "$work"/bodies | wc -l),\"done\":$(ls "$work"/service | wc -l),\"identical\":$(identical "$work/service"),\"seconds\":$seconds,\"renders_seconds\":$renders}"
+    renders_start=$(now)
+    ls "$work"/bodies/*.json | xargs -P "$c" -I{} sh -c \
+      'curl -sf -o "$1/service/$(basename "$2" .json).png" -H "Content-Type: application/json" --data-binary @"$2" \
+         "http://127.0.0.1:$3/v1/renders" || echo "failed: $2" >&2' _ "$work" {} "$port"
+    renders=$(since "$renders_start")
+    seconds=$(since "$start")
+    kill -TERM $server
+    wait $server || true
+    trap - EXIT
+    record "{\"run\":\"service\",\"round\":$round,\"clients\":$c,\"items\":$(ls "$work"/bodies | wc -l),\"done\":$(ls "$work"/service | wc -l),\"identical\":$(identical "$work/service"),\"seconds\":$seconds,\"renders_seconds\":$renders}"
+  done
+}
+
+for round in $(seq "$rounds"); do
+  run_batches
+  [ "$round" -gt 1 ] || write_requests
+  run_separate
+  run_service
 done
