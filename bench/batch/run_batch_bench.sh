@@ -6,12 +6,14 @@
 #   service   `pemrender serve` on 127.0.0.1, the probe and each scene uploaded once, one
 #             POST /v1/renders per thumbnail, CLIENTS requests at a time (a fresh service each)
 # The cameras of the separate renders and the service come from the batch's JSON events,
-# so all three render the same frames. The whole sequence runs ROUNDS times, since the
-# shared machine's speed drifts over minutes: compare runs within a round. Prints one JSON
-# line per run, with how many outputs have the batch's pixels (the PNGs' image data
-# compared), and writes them to WORK/results.jsonl.
+# so all three render the same frames. The shared machine's speed drifts over minutes, so
+# the runs are interleaved: each of ROUNDS rounds runs the batch at every JOBS, the service
+# at every CLIENTS and one ROUNDS-th of the separate processes; compare the medians of the
+# batch and the service with the sum of the separate shares. Prints one JSON line per run,
+# with how many outputs have the batch's pixels (the PNGs' image data compared), and writes
+# them to WORK/results.jsonl.
 #
-#   bench/batch/run_batch_bench.sh [BUILD_DIR] [WORK_DIR] [JOBS] [CLIENTS] [ROUNDS]
+#   bench/batch/run_batch_bench.sh [BUILD_DIR] [WORK_DIR] [JOBS] [CLIENTS] [ROUNDS (4)]
 #   PEM_BENCH_SCENES=public (default: the public scenes) | helmet (copies of DamagedHelmet.glb)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -19,7 +21,7 @@ build=$(realpath "${1:-build}")
 work=${2:-/tmp/pem-batch-bench}
 jobs_list=${3:-"1 2 3"}
 clients_list=${4:-"1 2"}
-rounds=${5:-1}
+rounds=${5:-4}
 count=${PEM_BENCH_COUNT:-100}
 port=${PEM_BENCH_PORT:-18490}
 assets=$(realpath ../shared/assets)
@@ -116,15 +118,18 @@ for line in open(f"{work}/events-{jobs}.jsonl"):
 PY
 }
 
-run_separate() {
-  rm -rf "$work/separate"
+# The round-th of `rounds` shares of the separate processes, in request order.
+run_separate_share() {
   mkdir -p "$work/separate"
+  local requests=("$work"/requests/*.json)
+  local first=$(( ${#requests[@]} * (round - 1) / rounds )) last=$(( ${#requests[@]} * round / rounds ))
   start=$(now)
-  for r in "$work"/requests/*.json; do
+  for r in "${requests[@]:first:last - first}"; do
     "$pemrender" render --request "$r" -o "$work/separate/$(basename "$r" .json).png" 2>> "$work/separate.log" || true
   done
   seconds=$(since "$start")
-  record "{\"run\":\"separate\",\"round\":$round,\"items\":$(ls "$work"/requests | wc -l),\"done\":$(ls "$work"/separate | wc -l),\"identical\":$(identical "$work/separate"),\"seconds\":$seconds}"
+  separate_total=$(python3 -c "print(round($separate_total + $seconds, 2))")
+  record "{\"run\":\"separate\",\"round\":$round,\"items\":$((last - first)),\"seconds\":$seconds}"
 }
 
 # A .glb is one body; a .gltf goes with every file of its folder, each part named by its URI.
@@ -179,9 +184,12 @@ PY
   done
 }
 
+rm -rf "$work/separate"
+separate_total=0
 for round in $(seq "$rounds"); do
   run_batches
   [ "$round" -gt 1 ] || write_requests
-  run_separate
   run_service
+  run_separate_share
 done
+record "{\"run\":\"separate total\",\"items\":$(ls "$work"/requests | wc -l),\"done\":$(ls "$work"/separate | wc -l),\"identical\":$(identical "$work/separate"),\"seconds\":$separate_total}"
