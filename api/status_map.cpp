@@ -1,5 +1,6 @@
 #include "status_map.hpp"
 
+#include "batch_runner.hpp"
 #include "image_diff.hpp"
 
 namespace pem::api {
@@ -61,5 +62,10 @@ int diff_exit_code(const Error& error) {
 int diff_exit_code(const Expected<DiffReport>& result) {
   return result ? diff_exit_code(result->verdict) : diff_exit_code(result.error());
 }
+int batch_exit_code(const BatchCounts& counts) { return counts.failed > 0 ? 1 : 0; }
+
+// 2, as shells give a usage error, beside 1 for failed items: a wrapper tells "fix the
+// manifest" from "retry some items" without a table of sysexits.
+int batch_usage_exit_code() { return 2; }
 
 }  // namespace pem::api

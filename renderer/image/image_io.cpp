@@ -225,6 +225,7 @@ OIIO::ImageSpec make_spec(const Image& image, const EncodeOptions& options) {
   } else {
     spec.attribute("compression", "zip");
   }
+  for (const auto& [name, value] : options.text) spec.attribute(name, value);
   return spec;
 }
 
@@ -292,6 +293,15 @@ Expected<ImageExtent> read_image_extent(const std::filesystem::path& path) {
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
     return make_error(ErrorCode::InvalidArgument, path.string() + ": the header declares no pixels");
   return ImageExtent{uint32_t(spec.width), uint32_t(spec.height), uint32_t(spec.nchannels)};
+}
+
+Expected<std::optional<std::string>> read_image_text(const std::filesystem::path& path, const std::string& name) {
+  PEM_CHECK(check_exists(path));
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) return make_error(ErrorCode::InvalidArgument, path.string() + ": " + OIIO::geterror());
+  const OIIO::ParamValue* value = in->spec().find_attribute(name, OIIO::TypeDesc::STRING);
+  if (!value) return std::optional<std::string>();
+  return std::optional<std::string>(value->get_string());
 }
 
 }  // namespace pem
