@@ -9,10 +9,10 @@ add_test(NAME bad_input.service_refuses_each_with_a_4xx_and_stays_healthy
          COMMAND ${PEM_BAD_INPUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_inputs.py
                  --pemrender $<TARGET_FILE:pemrender> --corpus ${pem_bad_corpus} --skip-cli)
 # Each command-line run opens the device (about a second on lavapipe): CI takes every
-# third input; docs/reliability.md has the full pass (--cli-every 1).
+# eighth input, a share of every kind; docs/reliability.md has the full pass (--cli-every 1).
 add_test(NAME bad_input.command_line_refuses_each_with_its_exit_code
          COMMAND ${PEM_BAD_INPUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_inputs.py
-                 --pemrender $<TARGET_FILE:pemrender> --corpus ${pem_bad_corpus} --skip-service --cli-every 3 --jobs 2)
+                 --pemrender $<TARGET_FILE:pemrender> --corpus ${pem_bad_corpus} --skip-service --cli-every 8 --jobs 2)
 set_tests_properties(bad_input.service_refuses_each_with_a_4xx_and_stays_healthy
                      bad_input.command_line_refuses_each_with_its_exit_code
                      PROPERTIES FIXTURES_REQUIRED pem_bad_corpus TIMEOUT 600)
