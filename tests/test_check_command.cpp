@@ -1,6 +1,5 @@
 #include <unistd.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -9,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "check_suite.hpp"
+#include "command_output.hpp"
 #include "commands.hpp"
 #include "image/image_io.hpp"
 
@@ -63,14 +63,8 @@ std::string parsed_junit(const fs::path& xml) {
       "/usr/bin/python3 -c \"import sys, xml.etree.ElementTree as E; s = E.parse(sys.argv[1]).getroot().find('testsuite'); "
       "print(s.get('tests'), s.get('failures'), s.get('errors'), ' '.join(c.get('name') + ('!' if c.find('failure') "
       "is not None else '') for c in s.iter('testcase')))\" " +
-      xml.string() + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::string out;
-  char buffer[512];
-  while (size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
-  ::pclose(pipe);
-  while (!out.empty() && out.back() == '\n') out.pop_back();
-  return out;
+      xml.string();
+  return pem::testing::run_command(command).output;
 }
 
 TEST_F(CheckCommand, UpdateWritesMissingGoldensAndTheNextRunPasses) {

@@ -1,10 +1,10 @@
-#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "command_output.hpp"
 #include "server_fixture.hpp"
 
 namespace pem::testing {
@@ -14,19 +14,11 @@ const std::filesystem::path kSpec = std::filesystem::path(PEM_SOURCE_DIR) / "api
 // Installed by scripts/install-test-tools.sh (make test runs it).
 const std::filesystem::path kRedocly = std::filesystem::path(PEM_SOURCE_DIR) / ".tools/node_modules/.bin/redocly";
 
-int run(const std::string& command, std::string& output) {
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return -1;
-  char buffer[4096];
-  while (size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
-  const int status = ::pclose(pipe);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 TEST(OpenApi, TheContractPassesRedoclyLint) {
   ASSERT_TRUE(std::filesystem::exists(kRedocly)) << kRedocly << " is missing: run scripts/install-test-tools.sh";
-  std::string output;
-  EXPECT_EQ(run(kRedocly.string() + " lint " + kSpec.string(), output), 0) << output;
+  const CommandResult lint = run_command(kRedocly.string() + " lint " + kSpec.string());
+  EXPECT_EQ(lint.exit_code, 0) << lint.output;
 }
 
 class OpenApiRoutes : public ServerTest {};
@@ -34,9 +26,9 @@ class OpenApiRoutes : public ServerTest {};
 TEST_F(OpenApiRoutes, TheDocumentedRoutesAreTheServersRoutes) {
   ASSERT_TRUE(std::filesystem::exists(kRedocly)) << kRedocly << " is missing: run scripts/install-test-tools.sh";
   const auto bundled = std::filesystem::temp_directory_path() / ("pem-openapi-" + std::to_string(::getpid()) + ".json");
-  std::string output;
-  ASSERT_EQ(run(kRedocly.string() + " bundle " + kSpec.string() + " --ext json -o " + bundled.string(), output), 0)
-      << output;
+  const CommandResult bundle = run_command(kRedocly.string() + " bundle " + kSpec.string() + " --ext json -o " +
+                                           bundled.string());
+  ASSERT_EQ(bundle.exit_code, 0) << bundle.output;
   std::ifstream in(bundled);
   const auto spec = nlohmann::json::parse(in);
   std::filesystem::remove(bundled);

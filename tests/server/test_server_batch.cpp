@@ -1,13 +1,13 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
+#include "command_output.hpp"
 #include "server_fixture.hpp"
 #include "server_inputs.hpp"
 
@@ -48,14 +48,9 @@ std::string zip_names(const std::string& zip) {
   std::ofstream(path, std::ios::binary) << zip;
   const std::string command = "/usr/bin/python3 -c \"import sys, zipfile; z = zipfile.ZipFile(sys.argv[1]); "
                               "assert z.testzip() is None; print(' '.join(sorted(z.namelist())))\" " +
-                              path.string() + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::string out;
-  char buffer[512];
-  while (size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
-  ::pclose(pipe);
+                              path.string();
+  const std::string out = run_command(command).output;
   std::filesystem::remove(path);
-  while (!out.empty() && out.back() == '\n') out.pop_back();
   return out;
 }
 

@@ -1,7 +1,7 @@
-#include <cstdio>
 #include <fstream>
 #include <future>
 
+#include "command_output.hpp"
 #include "server_fixture.hpp"
 #include "server_inputs.hpp"
 
@@ -10,18 +10,6 @@ namespace {
 
 class ServerOperations : public ServerTest {};
 
-std::string run_command(const std::string& command, int& status) {
-  std::string out;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) {
-    status = -1;
-    return out;
-  }
-  char buffer[4096];
-  while (size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
-  status = ::pclose(pipe);
-  return out;
-}
 
 TEST_F(ServerOperations, HealthzSaysAlive) {
   start();
@@ -54,10 +42,9 @@ TEST_F(ServerOperations, MetricsPassPromtoolCheck) {
     EXPECT_NE(r->body.find(series), std::string::npos) << series;
   const auto path = std::filesystem::temp_directory_path() / ("pem-metrics-" + std::to_string(::getpid()) + ".txt");
   { std::ofstream(path) << r->body; }
-  int status = 0;
-  const std::string out = run_command("promtool check metrics < " + path.string(), status);
+  const CommandResult checked = run_command("promtool check metrics < " + path.string());
   std::filesystem::remove(path);
-  EXPECT_EQ(status, 0) << out;
+  EXPECT_EQ(checked.exit_code, 0) << checked.output;
 }
 
 TEST_F(ServerOperations, V1RoutesNeedATokenWhenTokensAreConfigured) {

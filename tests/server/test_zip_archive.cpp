@@ -1,11 +1,11 @@
 #include <unistd.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
 
+#include "command_output.hpp"
 #include "zip_archive.hpp"
 
 namespace pem::testing {
@@ -18,14 +18,9 @@ std::string python_listing(const std::string& archive) {
   const std::string command = "/usr/bin/python3 -c \"import sys, zipfile; z = zipfile.ZipFile(sys.argv[1]); "
                               "bad = z.testzip(); print('bad' if bad else ';'.join(i.filename + '=' + "
                               "z.read(i).decode() for i in z.infolist()))\" " +
-                              path.string() + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::string out;
-  char buffer[512];
-  while (size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
-  ::pclose(pipe);
+                              path.string();
+  const std::string out = run_command(command).output;
   std::filesystem::remove(path);
-  while (!out.empty() && out.back() == '\n') out.pop_back();
   return out;
 }
 
