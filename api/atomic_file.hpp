@@ -1,9 +1,10 @@
 #pragma once
-// Files that appear whole or not at all: written under a temporary name in the same folder
-// and renamed into place, so a crash or a kill never leaves a truncated file under the
-// final name (uploads, batch outputs, goldens).
+// Files that appear whole or not at all: written under a temporary name in the same folder,
+// flushed to disk and renamed into place, so a crash, a kill or a power cut never leaves a
+// truncated file under the final name (uploads, goldens, batch outputs).
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -11,14 +12,14 @@
 
 namespace pem::api {
 
-// Temporary names start with this; a folder's leftovers from a killed process are the
-// entries with it.
-inline constexpr const char* kStagingPrefix = ".staging-";
-
-// A fresh, private name beside `final_path` for building an entry before its rename.
+// A fresh, private name beside `final_path` for building an entry before its rename:
+// ".<final name>.partial-<pid>-<n>", hidden, and matched by no "*.png" or "<id>.json".
 std::filesystem::path staging_path(const std::filesystem::path& final_path);
-bool is_staging_name(const std::string& file_name);
-// Writes `bytes` to `path` through staging_path(path) and a rename.
+// The final name a staging name was made for; nothing for any other name. A folder's
+// leftovers from a killed process are the entries with one.
+std::optional<std::string> staged_for(const std::string& file_name);
+// Writes `bytes` to staging_path(path), flushes it to disk and renames it over `path`;
+// the staging file is removed on failure (Io naming the path).
 Status write_file_atomically(const std::filesystem::path& path, std::span<const uint8_t> bytes);
 
 }  // namespace pem::api

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cache/content_hash.hpp"
+#include "core/json_text.hpp"
 
 namespace pem::api {
 namespace {
@@ -28,15 +29,12 @@ Expected<ImageFormat> format_of_extension(const std::filesystem::path& path) {
   return item_error("output", "'" + path.string() + "' must end in .png or .exr");
 }
 
-struct OutputField {
-  std::filesystem::path path;
-  json options;  // the request's "output" object, with the format the extension gives
-};
+}  // namespace
 
-Expected<OutputField> output_field(const json& item) {
+Expected<BatchOutputField> batch_output_field(const json& item) {
   if (!item.contains("output")) return item_error("output", "is required: the file the render goes to");
   const json& field = item["output"];
-  OutputField out;
+  BatchOutputField out;
   out.options = json::object();
   std::string path;
   if (field.is_string()) {
@@ -62,6 +60,8 @@ Expected<OutputField> output_field(const json& item) {
   return out;
 }
 
+namespace {
+
 std::string written(const json& item, const char* field) {
   return item.contains(field) && item[field].is_string() ? item[field].get<std::string>() : "default";
 }
@@ -77,14 +77,6 @@ Expected<BatchItem> labelled(Expected<BatchItem> item, size_t index, const std::
   item->index = index;
   item->label = label;
   return item;
-}
-
-Expected<json> parse_json(const std::string& text, const std::string& where) {
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    return make_error(ErrorCode::InvalidArgument, "manifest " + where + ": not valid JSON: " + e.what());
-  }
 }
 
 // Two items writing one file would race, and --resume could not tell which made it.
@@ -104,7 +96,7 @@ Status check_distinct_outputs(const std::vector<BatchItem>& items) {
 Expected<BatchItem> parse_batch_item(const json& item, const std::filesystem::path& folder,
                                      const RequestLimits& limits) {
   if (!item.is_object()) return make_error(ErrorCode::InvalidArgument, "item: must be a JSON object");
-  PEM_TRY(output, output_field(item));
+  PEM_TRY(output, batch_output_field(item));
   json request_json = item;
   request_json["output"] = output.options;
   BatchItem parsed;
@@ -131,27 +123,33 @@ Expected<BatchItem> parse_batch_item(const json& item, const std::filesystem::pa
   return parsed;
 }
 
-Expected<std::vector<BatchItem>> parse_batch_manifest(const std::string& text, const std::filesystem::path& folder,
-                                                      const RequestLimits& limits) {
-  std::vector<BatchItem> items;
+Expected<std::vector<ManifestEntry>> manifest_entries(const std::string& text) {
+  std::vector<ManifestEntry> entries;
   const size_t first = text.find_first_not_of(" \t\r\n");
   if (first != std::string::npos && text[first] == '[') {
-    PEM_TRY(array, parse_json(text, "(a JSON array)"));
+    PEM_TRY(array, parse_json(text, "manifest (a JSON array)"));
     if (!array.is_array()) return make_error(ErrorCode::InvalidArgument, "manifest: must be one JSON array");
-    for (size_t i = 0; i < array.size(); ++i) {
-      PEM_TRY(item, labelled(parse_batch_item(array[i], folder, limits), i, "item " + std::to_string(i)));
-      items.push_back(std::move(item));
-    }
-  } else {
-    std::istringstream lines(text);
-    std::string line;
-    for (size_t number = 1; std::getline(lines, line); ++number) {
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      const std::string label = "line " + std::to_string(number);
-      PEM_TRY(json_line, parse_json(line, label));
-      PEM_TRY(item, labelled(parse_batch_item(json_line, folder, limits), items.size(), label));
-      items.push_back(std::move(item));
-    }
+    for (size_t i = 0; i < array.size(); ++i) entries.push_back({"item " + std::to_string(i), std::move(array[i])});
+    return entries;
+  }
+  std::istringstream lines(text);
+  std::string line;
+  for (size_t number = 1; std::getline(lines, line); ++number) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string label = "line " + std::to_string(number);
+    PEM_TRY(item, parse_json(line, "manifest " + label));
+    entries.push_back({label, std::move(item)});
+  }
+  return entries;
+}
+
+Expected<std::vector<BatchItem>> parse_batch_manifest(const std::string& text, const std::filesystem::path& folder,
+                                                      const RequestLimits& limits) {
+  PEM_TRY(entries, manifest_entries(text));
+  std::vector<BatchItem> items;
+  for (size_t i = 0; i < entries.size(); ++i) {
+    PEM_TRY(item, labelled(parse_batch_item(entries[i].item, folder, limits), i, entries[i].label));
+    items.push_back(std::move(item));
   }
   PEM_CHECK(check_distinct_outputs(items));
   return items;

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
+#include <nlohmann/json.hpp>
 
 #include "core/expected.hpp"
 #include "named_view.hpp"
@@ -36,6 +36,24 @@ struct BatchItem {
   // and the shards, the same way on every machine whatever the folder is mounted as.
   std::string order_key;
 };
+
+// A manifest's items as JSON, each with its label ("line 3" from 1 for JSON Lines, "item 2"
+// from 0 for an array, which a manifest is when its first character is '['). The one
+// splitting for `pemrender batch` and POST /v1/batch; InvalidArgument naming the line.
+struct ManifestEntry {
+  std::string label;
+  nlohmann::json item;
+};
+Expected<std::vector<ManifestEntry>> manifest_entries(const std::string& text);
+
+// An item's "output": a path, or an object with "path" and the request's output options.
+// The options come back with the format the path's extension gives (a clash is an error
+// naming "output.format").
+struct BatchOutputField {
+  std::filesystem::path path;
+  nlohmann::json options;
+};
+Expected<BatchOutputField> batch_output_field(const nlohmann::json& item);
 
 // One item from its JSON; relative paths against `folder`. Errors name the field
 // ("request.width: ...", "item.output: ...") but not the item.

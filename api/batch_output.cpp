@@ -1,15 +1,10 @@
 #include "batch_output.hpp"
 
-#include <atomic>
-#include <cerrno>
-#include <cstring>
 #include <map>
 #include <set>
 #include <string>
 
-#include <fcntl.h>
-#include <unistd.h>
-
+#include "atomic_file.hpp"
 #include "image/image_io.hpp"
 
 namespace pem::api {
@@ -17,36 +12,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kPartial = ".partial-";
-
 bool newer_than(fs::file_time_type output_time, const std::string& input) {
   if (input == "default") return true;
   std::error_code ec;
   const auto input_time = fs::last_write_time(input, ec);
   return !ec && output_time > input_time;
-}
-
-fs::path partial_path(const fs::path& output) {
-  static std::atomic<uint64_t> counter{0};
-  return output.parent_path() / ("." + output.filename().string() + kPartial + std::to_string(::getpid()) + "-" +
-                                 std::to_string(counter++));
-}
-
-Error io_error(const std::string& what, const fs::path& path, int error) {
-  return make_error(ErrorCode::Io, what + " " + path.string() + ": " + std::strerror(error));
-}
-
-Status write_all(int fd, std::span<const uint8_t> bytes, const fs::path& path) {
-  size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) return io_error("cannot write", path, errno);
-    done += size_t(n);
-  }
-  // On disk before the rename, so not even a power cut leaves the output truncated.
-  if (::fsync(fd) != 0) return io_error("cannot flush", path, errno);
-  return ok_status();
 }
 
 }  // namespace
@@ -63,15 +33,7 @@ Status write_output_atomically(const fs::path& output, std::span<const uint8_t> 
   std::error_code ec;
   fs::create_directories(output.parent_path(), ec);
   if (ec) return make_error(ErrorCode::Io, "cannot create the folder " + output.parent_path().string() + ": " + ec.message());
-  const fs::path partial = partial_path(output);
-  const int fd = ::open(partial.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) return io_error("cannot create", partial, errno);
-  Status written = write_all(fd, bytes, partial);
-  if (::close(fd) != 0 && written.ok()) written = io_error("cannot close", partial, errno);
-  if (written.ok() && std::rename(partial.c_str(), output.c_str()) != 0)
-    written = io_error("cannot rename the finished file to", output, errno);
-  if (!written.ok()) fs::remove(partial, ec);
-  return written;
+  return write_file_atomically(output, bytes);
 }
 
 size_t remove_partial_outputs(const std::vector<BatchItem>& items) {
@@ -81,10 +43,8 @@ size_t remove_partial_outputs(const std::vector<BatchItem>& items) {
   for (const auto& [folder, names] : names_by_folder) {
     std::error_code ec;
     for (const auto& entry : fs::directory_iterator(folder, ec)) {
-      const std::string name = entry.path().filename().string();
-      const size_t mark = name.rfind(kPartial);
-      if (name.size() < 2 || name[0] != '.' || mark == std::string::npos || !names.count(name.substr(1, mark - 1)))
-        continue;
+      const auto staged = staged_for(entry.path().filename().string());
+      if (!staged || !names.count(*staged)) continue;
       if (fs::remove(entry.path(), ec)) ++removed;
     }
   }

@@ -5,33 +5,13 @@
 #include <sstream>
 
 #include "batch_jobs.hpp"
-#include "core/json_text.hpp"
+#include "batch_manifest.hpp"
 #include "routes.hpp"
 #include "zip_archive.hpp"
 
 namespace pem::server {
 namespace {
 
-using nlohmann::json;
-
-// A JSON list of render requests, or JSON Lines (one per line; blank lines skipped).
-Expected<std::vector<json>> manifest_entries(const std::string& body, const std::string& type) {
-  std::vector<json> entries;
-  if (type == "application/json") {
-    PEM_TRY(list, parse_json(body, "the manifest"));
-    if (!list.is_array()) return make_error(ErrorCode::InvalidArgument, "the manifest must be a JSON list of render requests");
-    for (auto& e : list) entries.push_back(std::move(e));
-    return entries;
-  }
-  std::istringstream lines(body);
-  std::string line;
-  for (size_t number = 1; std::getline(lines, line); ++number) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    PEM_TRY(e, parse_json(line, "manifest line " + std::to_string(number)));
-    entries.push_back(std::move(e));
-  }
-  return entries;
-}
 
 // Names inside the zip: relative, '/'-separated, no '..', a .png or .exr file.
 bool valid_output(const std::string& name) {
@@ -48,8 +28,9 @@ bool valid_output(const std::string& name) {
 
 // Each entry's `output` checked and its request admitted; a refused request fails its
 // item alone. nullopt with a problem sent when the manifest itself is bad.
-std::optional<std::vector<BatchJobItem>> admitted_items(ServiceState& state, const std::vector<json>& entries,
-                                                     size_t limit, httplib::Response& res) {
+std::optional<std::vector<BatchJobItem>> admitted_items(ServiceState& state,
+                                                        const std::vector<api::ManifestEntry>& entries, size_t limit,
+                                                        httplib::Response& res) {
   if (entries.empty()) {
     send_problem(res, problem(400, "the manifest holds no render requests"));
     return std::nullopt;
@@ -61,46 +42,34 @@ std::optional<std::vector<BatchJobItem>> admitted_items(ServiceState& state, con
   }
   std::vector<BatchJobItem> items;
   std::set<std::string> outputs;
-  for (size_t i = 0; i < entries.size(); ++i) {
-    const std::string at = "[" + std::to_string(i) + "]";
-    json request = entries[i];
-    if (!request.is_object() || !request.contains("output")) {
-      send_problem(res, problem(400, at + ".output: each render needs one, the image's name in the zip", at + ".output"));
+  for (const auto& entry : entries) {
+    const std::string& at = entry.label;
+    if (!entry.item.is_object()) {
+      send_problem(res, problem(400, at + ": each render is a JSON object"));
       return std::nullopt;
     }
-    // "output" is the file's name, or an object with "path" and the request's output options.
-    json output = request["output"];
-    if (output.is_object() && output.contains("path")) {
-      request["output"] = output;
-      request["output"].erase("path");
-      output = output["path"];
-    } else {
-      request.erase("output");
-    }
-    if (!output.is_string()) {
-      send_problem(res, problem(400, at + ".output: a file name, or an object with \"path\" and output options",
-                                at + ".output"));
+    auto output = api::batch_output_field(entry.item);
+    if (!output.ok()) {
+      send_problem(res, problem(400, at + ": " + output.error().message, "output"));
       return std::nullopt;
     }
     BatchJobItem item;
-    item.output = output.get<std::string>();
+    item.output = output->path.string();
     if (!valid_output(item.output)) {
-      send_problem(res, problem(400, at + ".output: \"" + item.output + "\" must be a relative path of letters, "
-                                     "digits, '.', '_', '-' and '/' ending in .png or .exr", at + ".output"));
+      send_problem(res, problem(400, at + ": output \"" + item.output + "\" must be a relative path of letters, "
+                                     "digits, '.', '_', '-' and '/' ending in .png or .exr", "output"));
       return std::nullopt;
     }
     if (!outputs.insert(item.output).second) {
-      send_problem(res, problem(400, at + ".output: \"" + item.output + "\" is named twice", at + ".output"));
+      send_problem(res, problem(400, at + ": output \"" + item.output + "\" is named twice", "output"));
       return std::nullopt;
     }
-    const bool exr = item.output.substr(item.output.size() - 4) == ".exr";
-    Admission admission = admit_render(state, request.dump(), exr ? "image/x-exr" : "image/png");
+    nlohmann::json request = entry.item;
+    request["output"] = output->options;  // with the extension's format, so Accept plays no part
+    Admission admission = admit_render(state, request.dump(), "");
     if (admission.refusal) {
       item.state = BatchJobItemState::Failed;
       item.error = admission.refusal->detail;
-    } else if ((admission.render->request.output.format == ImageFormat::Exr) != exr) {
-      item.state = BatchJobItemState::Failed;
-      item.error = "the request's output format differs from the file's extension";
     } else {
       item.admitted = std::move(*admission.render);
     }
@@ -125,7 +94,7 @@ std::vector<Route> batch_routes(ServiceState& state) {
          if (type != "application/json" && type != "application/x-ndjson" && type != "application/jsonl")
            return send_problem(res, problem(415, "a batch is a JSON list of render requests (application/json) or "
                                                  "JSON Lines (application/x-ndjson)"));
-         auto entries = manifest_entries(req.body, type);
+         auto entries = api::manifest_entries(req.body);
          if (!entries.ok()) return send_problem(res, problem(400, entries.error().message));
          auto items = admitted_items(state, *entries, state.batches->limits().items, res);
          if (!items) return;

@@ -10,7 +10,7 @@ Status open_upload_folder(const std::filesystem::path& folder) {
   std::filesystem::create_directories(folder, ec);
   if (ec) return make_error(ErrorCode::Io, "cannot create " + folder.string() + ": " + ec.message());
   for (const auto& entry : std::filesystem::directory_iterator(folder, ec))
-    if (api::is_staging_name(entry.path().filename().string())) std::filesystem::remove_all(entry.path(), ec);
+    if (api::staged_for(entry.path().filename().string())) std::filesystem::remove_all(entry.path(), ec);
   return ok_status();
 }
 

@@ -16,9 +16,9 @@ Expected<nlohmann::json> parse_json(std::string_view text, const std::string& wh
                                  });
   } catch (const TooDeep&) {
     return make_error(ErrorCode::InvalidArgument,
-                      what + " is nested more than " + std::to_string(max_depth) + " levels deep");
+                      what + ": nested more than " + std::to_string(max_depth) + " levels deep");
   } catch (const nlohmann::json::exception& e) {
-    return make_error(ErrorCode::InvalidArgument, what + " is not valid JSON: " + e.what());
+    return make_error(ErrorCode::InvalidArgument, what + ": not valid JSON: " + e.what());
   }
 }
 

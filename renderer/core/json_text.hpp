@@ -15,7 +15,7 @@ namespace pem {
 // Render requests and manifests need 4 levels; 64 leaves room for `x-...` metadata.
 inline constexpr int kMaxRequestJsonDepth = 64;
 
-// InvalidArgument "<what> is not valid JSON: ..." or "<what> is nested more than N levels deep".
+// InvalidArgument "<what>: not valid JSON: ..." or "<what>: nested more than N levels deep".
 Expected<nlohmann::json> parse_json(std::string_view text, const std::string& what, int max_depth = kMaxRequestJsonDepth);
 
 }  // namespace pem
