@@ -20,8 +20,8 @@
 namespace pem::cli {
 namespace {
 
-// On the 2-core development VM two items in flight beat one by 9 % and three gained
-// nothing more (docs/performance.md, "Batches").
+// On the 2-core development VM two items in flight took a median 0.92 of one's time and
+// three no less than two (docs/performance.md, "Batches").
 constexpr uint32_t kDefaultJobs = 2;
 
 constexpr const char* kBatchFooter =

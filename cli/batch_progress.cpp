@@ -63,7 +63,7 @@ void BatchReporter::event(const api::BatchEvent& e) {
   const std::string failure =
       e.error ? "pemrender: " + position + " failed " + item_text(*e.item) + ": " + e.error->message : "";
   if (style_ == ProgressStyle::Bar) {
-    if (e.kind == BatchEventKind::Started) current_ = e.item->label;
+    if (e.kind == BatchEventKind::Started) current_ = e.item->output.filename().string();
     // A failure stays on the screen above the bar.
     if (!failure.empty()) std::fprintf(text_, "\r\x1b[K%s\n", failure.c_str());
     return draw_bar(e.counts);

@@ -27,7 +27,7 @@ class BatchReporter {
   ProgressStyle style_;
   std::FILE* text_;
   std::FILE* json_;
-  std::string current_;  // the item the bar names: the latest started
+  std::string current_;  // the output the bar names: the latest item started
 };
 
 }  // namespace pem::cli

@@ -14,7 +14,7 @@
 # them to WORK/results.jsonl.
 #
 #   bench/batch/run_batch_bench.sh [BUILD_DIR] [WORK_DIR] [JOBS] [CLIENTS] [ROUNDS (4)]
-#   PEM_BENCH_SCENES=public (default: the public scenes) | helmet (copies of DamagedHelmet.glb)
+#   PEM_BENCH_SCENES=public (default: the public scenes) | helmet (distinct copies of DamagedHelmet.glb)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=$(realpath "${1:-build}")
@@ -52,8 +52,21 @@ case ${PEM_BENCH_SCENES:-public} in
   helmet)
     mkdir -p "$work/helmets"
     scenes=()
+    # Each copy names itself in its JSON chunk, so the service's content ids (and its result
+    # cache) tell them apart as they would different assets.
     for i in $(seq -w 1 $(( (count + 5) / 6 ))); do
-      cp "$assets/scenes/DamagedHelmet/glTF-Binary/DamagedHelmet.glb" "$work/helmets/helmet-$i.glb"
+      python3 - "$assets/scenes/DamagedHelmet/glTF-Binary/DamagedHelmet.glb" "$work/helmets/helmet-$i.glb" "$i" <<'PY'
+import json, struct, sys
+data = open(sys.argv[1], "rb").read()
+length = struct.unpack_from("<I", data, 12)[0]
+doc = json.loads(data[20:20 + length])
+doc["asset"]["extras"] = {"copy": sys.argv[3]}
+text = json.dumps(doc).encode()
+text += b" " * (-len(text) % 4)
+rest = data[20 + length:]
+out = struct.pack("<4sII", b"glTF", 2, 12 + 8 + len(text) + len(rest)) + struct.pack("<I4s", len(text), b"JSON") + text + rest
+open(sys.argv[2], "wb").write(out)
+PY
       scenes+=("$work/helmets/helmet-$i.glb")
     done ;;
   *) echo "PEM_BENCH_SCENES must be public or helmet" >&2; exit 2 ;;
