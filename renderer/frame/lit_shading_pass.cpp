@@ -125,17 +125,15 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
   // blend variances.
   std::vector<float> variance;
   std::vector<size_t> built;
-  std::vector<bool> needed;
   if (!stacks.empty()) {
     PEM_TRY(layout, pem_layout(lighting.pems.params.base_width));
-    needed = pem_needed_levels(layout, shading.min_glossiness, shading.max_glossiness);
-  }
-  if (!stacks.empty())
+    const std::vector<bool> needed = pem_needed_levels(layout, shading.min_glossiness, shading.max_glossiness);
     for (size_t k = 0; k < stacks[0].levels.size(); ++k)
       if (stacks[0].levels[k].built() && k < needed.size() && needed[k]) {
         built.push_back(k);
         variance.push_back(float(pem_blend_variance(stacks[0].levels[k].glossiness, stacks[0].levels[k].height)));
       }
+  }
   if (!stacks.empty() && built.empty()) return make_error(ErrorCode::Internal, "the PEM stacks have no built level");
   if (variance.empty()) variance.push_back(0.0f);
   std::vector<float> texels;
