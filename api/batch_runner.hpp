@@ -1,6 +1,7 @@
 #pragma once
 // A batch carried out: its items rendered through one session (so each probe's stacks
-// are built once, each scene loaded once and its shadow maps reused across views),
+// are built once, each scene loaded once and its shadow maps reused by the views that
+// keep the same lights),
 // written atomically (batch_output.hpp), each failure reported and the rest carried on.
 // The command line and the service are shells over run_batch: they choose the items
 // (batch_manifest.hpp, scene_views.hpp), order and shard them (batch_plan.hpp) and show
