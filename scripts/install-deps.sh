@@ -9,7 +9,7 @@ packages=(
   glslang-tools glslang-dev spirv-tools
   libglm-dev libtinygltf-dev libopenimageio-dev
   libcpp-httplib-dev nlohmann-json3-dev libgtest-dev libembree-dev libcli11-dev zlib1g-dev
-  python3-matplotlib prometheus nginx
+  python3-matplotlib prometheus nginx wrk
 )
 # The tests' npm tools (scripts/install-test-tools.sh) need npm; a Node.js installed
 # otherwise (with its own npm) is kept.
