@@ -2,6 +2,8 @@
 # Runs every fuzz target for SECONDS each, JOBS at a time, from seeds made by make_seeds.py
 # (the corpus grows in build-fuzz/corpus/TARGET across runs). Fails when a target finds a
 # crash, a leak or a timeout; the input is left as build-fuzz/artifacts/TARGET/crash-*.
+# libFuzzer's per-input timeout is wall-clock, so it is generous: on a shared 2-core
+# machine a 10 s limit was hit by an input that runs in 0.7 s of CPU.
 #
 #   fuzz/run_fuzz.sh [SECONDS] [JOBS] [TARGET ...]     (after: cmake --build --preset fuzz)
 set -euo pipefail
@@ -18,7 +20,7 @@ seeds=$build/seeds
 run_one() {
   local t=$1
   mkdir -p "$build/corpus/$t" "$build/artifacts/$t"
-  if "$build/fuzz/$t" "$build/corpus/$t" "$seeds/$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  if "$build/fuzz/$t" "$build/corpus/$t" "$seeds/$t" -max_total_time="$seconds" -timeout=60 -rss_limit_mb=2048 \
        -print_final_stats=1 -artifact_prefix="$build/artifacts/$t/" >"$build/$t.log" 2>&1; then
     echo "$t: $(grep -E '^stat::number_of_executed_units' "$build/$t.log" | awk '{print $2}') runs," \
          "$(grep -oE 'cov: [0-9]+' "$build/$t.log" | tail -1), no crash in ${seconds} s"
