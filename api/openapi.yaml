@@ -51,7 +51,7 @@ paths:
     get:
       tags: [operations]
       operationId: getReadiness
-      summary: The device is up and a render would be queued.
+      summary: The device is up (not being recreated after a loss) and a render would be queued.
       security: [{}]
       responses:
         '200':
@@ -66,6 +66,17 @@ paths:
                   device: {type: string}
                   queue_depth: {type: integer, minimum: 0}
                   queue_capacity: {type: integer, minimum: 1}
+                  disk_cache:
+                    description: >-
+                      With --cache-dir: the PEM stack cache's disk tier. Failed writes (a full
+                      disk) leave the service ready; renders go on without the disk.
+                    type: object
+                    required: [writes, write_failures, rejects]
+                    properties:
+                      writes: {type: integer, minimum: 0}
+                      write_failures: {type: integer, minimum: 0}
+                      rejects: {type: integer, minimum: 0, description: Files found truncated or corrupt, removed and rebuilt.}
+                      last_error: {type: string}
         '503': {$ref: '#/components/responses/Unavailable'}
   /metrics:
     get:

@@ -35,6 +35,7 @@ struct SessionOptions {
   size_t shadow_bytes = size_t(1) << 30;
   size_t light_set_bytes = size_t(16) << 20;
   std::optional<std::filesystem::path> disk_cache;  // the lighting cache's disk tier
+  LogSink log;  // what the disk tier cannot return: bad files removed, failed writes
   // Build every glossiness level of a probe's stacks, not only those the frame's materials
   // reach, so that one build serves every scene lit by that probe (batches of many scenes).
   bool every_pem_level = false;
@@ -65,6 +66,10 @@ class RenderSession {
   static Expected<std::unique_ptr<RenderSession>> create(gpu::Context& ctx, const SessionOptions& options = {});
 
   gpu::Context& gpu() const { return *ctx_; }
+  // Renders on `fresh` from now on, after a device loss: drops what lives on the old device
+  // (scenes, shadow maps, the G-buffer pipeline) while that device is still open, and keeps
+  // the host data (decoded probes, lights and PEM stacks). No render may be running.
+  void replace_device(gpu::Context& fresh);
   // Keyed by the probe file's path, size and modification time, or by the caller's key
   // for a probe given as bytes (session_probes.hpp).
   LruCache<LoadedProbe>& probes() { return probes_; }

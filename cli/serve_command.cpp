@@ -102,14 +102,17 @@ int serve_command(const Args& args) {
   sigaddset(&signals, SIGUSR1);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  auto ctx = api::open_device({options.device_filter, stderr_log()});
-  if (!ctx.ok()) return fail(ctx.error());
-  auto service = server::Service::create(**ctx, options);
+  // Called again whenever the device is lost, on the service's own recovery thread.
+  const server::DeviceOpener open_device = [filter = options.device_filter]() -> Expected<std::shared_ptr<gpu::Context>> {
+    PEM_TRY(ctx, api::open_device({filter, stderr_log()}));
+    return std::shared_ptr<gpu::Context>(std::move(ctx));
+  };
+  auto service = server::Service::create(open_device, options);
   if (!service.ok()) return fail(service.error());
   auto port = (*service)->bind();
   if (!port.ok()) return fail(port.error());
   std::fprintf(stdout, "pemrender: serving on http://%s:%d/ (device %s); try curl http://%s:%d/healthz\n",
-               options.host.c_str(), *port, (*ctx)->info().name.c_str(), options.host.c_str(), *port);
+               options.host.c_str(), *port, (*service)->device_name().c_str(), options.host.c_str(), *port);
   std::fflush(stdout);
 
   std::thread waiter([&] {

@@ -96,6 +96,9 @@ std::string Metrics::exposition(const Snapshot& s) const {
   out << "pemrender_renders_in_flight " << s.renders_in_flight << "\n";
   header(out, "pemrender_device_info", "gauge", "The Vulkan device the service renders on.");
   out << "pemrender_device_info{name=\"" << label(s.device_name) << "\",type=\"" << label(s.device_type) << "\"} 1\n";
+  header(out, "pemrender_device_recreations_total", "counter",
+         "Times the device was reopened after it was lost or a submission timed out.");
+  out << "pemrender_device_recreations_total " << s.device_recreations << "\n";
   header(out, "pemrender_process_resident_bytes", "gauge", "Resident memory of the process.");
   out << "pemrender_process_resident_bytes " << s.resident_bytes << "\n";
 
@@ -116,6 +119,12 @@ std::string Metrics::exposition(const Snapshot& s) const {
        [](const NamedCacheStats& c) { return c.stats.disk_hits; }},
       {"pemrender_cache_disk_errors_total", "counter", "Disk-tier reads or writes that failed.",
        [](const NamedCacheStats& c) { return c.stats.disk_errors; }},
+      {"pemrender_cache_disk_write_failures_total", "counter",
+       "Disk-tier writes that failed (a full disk); the value was served all the same.",
+       [](const NamedCacheStats& c) { return c.stats.disk_write_failures; }},
+      {"pemrender_cache_disk_rejects_total", "counter",
+       "Disk-tier files found truncated or corrupt (removed and rebuilt, never used).",
+       [](const NamedCacheStats& c) { return c.stats.disk_rejects; }},
       {"pemrender_cache_evictions_total", "counter", "Entries dropped to stay within the budget.",
        [](const NamedCacheStats& c) { return c.stats.evictions; }},
       {"pemrender_cache_bytes", "gauge", "Bytes held.", [](const NamedCacheStats& c) { return c.stats.bytes; }},

@@ -34,6 +34,7 @@ struct NamedCacheStats {
 struct Snapshot {
   size_t queue_depth = 0, queue_capacity = 0, renders_in_flight = 0;
   std::string device_name, device_type;
+  uint64_t device_recreations = 0;
   std::vector<NamedCacheStats> caches;
   uint64_t resident_bytes = 0;
 };

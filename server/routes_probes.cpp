@@ -48,12 +48,12 @@ std::optional<CutProbe> cut_probe(ServiceState& state, const httplib::Request& r
                               "lights"));
     return std::nullopt;
   }
-  auto probe = api::session_probe(*state.session, record->file.string());
+  auto probe = api::session_probe(state.device->session(), record->file.string());
   if (!probe.ok()) {
     send_problem(res, problem_from_error(probe.error()));
     return std::nullopt;
   }
-  auto summary = api::probe_summary(*state.session, **probe, api::LightQuery{*lights, SplitMethod::MedianEnergy});
+  auto summary = api::probe_summary(state.device->session(), **probe, api::LightQuery{*lights, SplitMethod::MedianEnergy});
   if (!summary.ok()) {
     send_problem(res, problem_from_error(summary.error()));
     return std::nullopt;

@@ -96,7 +96,11 @@ void render_admitted(ServiceState& state, const AdmittedRender& admitted, const 
   }
   const double queued = task->queued_for().count();
   state.metrics.observe_stage("queue", queued);
-  if (!outcome->ok()) return send_problem(res, render_problem(outcome->error()));
+  if (!outcome->ok()) {
+    const Problem failed = render_problem(outcome->error());
+    if (failed.status == 503) res.set_header("Retry-After", "1");
+    return send_problem(res, failed);
+  }
   for (const auto& s : (*outcome)->stages) state.metrics.observe_stage(s.stage, s.seconds);
   auto shared = std::make_shared<const EncodedRender>(std::move(**outcome));
   (void)state.results->get_or_build(admitted.etag, [&] {

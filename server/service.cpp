@@ -9,6 +9,7 @@
 
 #include <httplib.h>
 
+#include "core/fault_injection.hpp"
 #include "session_probes.hpp"
 #include "problem.hpp"
 #include "batch_jobs.hpp"
@@ -105,11 +106,10 @@ void configure_http(httplib::Server& http, ServiceState& state) {
 
 }  // namespace
 
-Expected<std::unique_ptr<Service>> Service::create(gpu::Context& gpu, const ServiceOptions& options) {
+Expected<std::unique_ptr<Service>> Service::create(DeviceOpener open_device, const ServiceOptions& options) {
   std::unique_ptr<Service> service(new Service());
   auto state = std::make_unique<ServiceState>();
   state->options = options;
-  state->gpu = &gpu;
 
   std::filesystem::path uploads;
   api::SessionOptions session;
@@ -117,6 +117,9 @@ Expected<std::unique_ptr<Service>> Service::create(gpu::Context& gpu, const Serv
   session.lighting_bytes = options.budgets.lighting_bytes;
   session.scene_bytes = options.budgets.scene_bytes;
   session.shadow_bytes = options.budgets.shadow_bytes;
+  session.log = [&log = state->log](LogLevel level, std::string_view text) {
+    log.event("cache", {{"level", log_level_name(level)}, {"message", std::string(text)}});
+  };
   if (options.cache_dir) {
     session.disk_cache = *options.cache_dir / "lighting";
     uploads = *options.cache_dir / "uploads";
@@ -125,8 +128,8 @@ Expected<std::unique_ptr<Service>> Service::create(gpu::Context& gpu, const Serv
     uploads = temporary;
     service->temporary_uploads_ = temporary;
   }
-  PEM_TRY(render_session, api::RenderSession::create(gpu, session));
-  state->session = std::move(render_session);
+  PEM_TRY(device, DeviceSlot::open(std::move(open_device), session, state->log));
+  state->device = std::move(device);
   PEM_TRY(probes, ProbeStore::open(uploads / "probes"));
   state->probes = std::move(probes);
   PEM_TRY(scenes, SceneStore::open(uploads / "scenes"));
@@ -179,9 +182,12 @@ Status Service::serve() {
     served_ = true;
     return ok_status();
   }
-  state_->log.event("listening", {{"device", state_->gpu->info().name},
-                                  {"concurrent_renders", state_->options.concurrent_renders},
-                                  {"queue_length", state_->options.queue_length}});
+  nlohmann::json fields{{"device", device_name()},
+                        {"concurrent_renders", state_->options.concurrent_renders},
+                        {"queue_length", state_->options.queue_length}};
+  // Loud, so that a fault left armed outside a test is seen.
+  if (const std::string fault = armed_fault(); !fault.empty()) fields["fault_injected"] = fault;
+  state_->log.event("listening", std::move(fields));
   const bool clean = http_->listen_after_bind();
   served_ = true;
   state_->queue->drain();
@@ -189,6 +195,8 @@ Status Service::serve() {
   if (!clean && !state_->draining) return make_error(ErrorCode::Io, "the listening socket failed");
   return ok_status();
 }
+
+std::string Service::device_name() const { return state_->device->info().name; }
 
 void Service::stop() {
   if (state_->draining.exchange(true)) return;

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "core/expected.hpp"
-#include "gpu/context.hpp"
+#include "device_slot.hpp"
 #include "service_options.hpp"
 
 namespace httplib {
@@ -23,7 +23,8 @@ struct ServiceState;
 
 class Service {
  public:
-  static Expected<std::unique_ptr<Service>> create(gpu::Context& gpu, const ServiceOptions& options);
+  // `open_device` opens the device now, and again whenever it is lost (device_slot.hpp).
+  static Expected<std::unique_ptr<Service>> create(DeviceOpener open_device, const ServiceOptions& options);
   ~Service();
 
   // Binds the listening socket; the port actually bound (options.port 0 picks a free one).
@@ -34,6 +35,7 @@ class Service {
   void stop();
   // "METHOD /path/{param}" of every route, as api/openapi.yaml names them.
   const std::vector<std::string>& route_names() const { return route_names_; }
+  std::string device_name() const;
 
  private:
   Service() = default;

@@ -32,7 +32,7 @@ std::shared_ptr<const SceneRecord> ServiceState::find_scene(const std::string& i
 std::vector<uint32_t> ServiceState::cached_light_counts(const ProbeRecord& probe) const {
   const std::string marker = "/probe=" + probe.pixel_hash + "/lights=";
   std::set<uint32_t> counts;
-  for (const std::string& key : session->lighting().keys()) {
+  for (const std::string& key : device->session().lighting().keys()) {
     const auto at = key.find(marker);
     if (at == std::string::npos) continue;
     counts.insert(uint32_t(std::stoul(key.substr(at + marker.size()))));
@@ -45,9 +45,11 @@ Snapshot ServiceState::snapshot() const {
   s.queue_depth = queue->depth();
   s.queue_capacity = queue->capacity();
   s.renders_in_flight = queue->running();
-  s.device_name = gpu->info().name;
-  s.device_type = gpu->info().type;
-  const api::SessionStats stats = session->stats();
+  const gpu::DeviceInfo device_info = device->info();
+  s.device_name = device_info.name;
+  s.device_type = device_info.type;
+  s.device_recreations = device->recreations();
+  const api::SessionStats stats = device->session().stats();
   s.caches = {{"probes", stats.probes, options.budgets.probe_bytes},
               {"lighting", stats.lighting, options.budgets.lighting_bytes},
               {"scenes", stats.scenes, options.budgets.scene_bytes},

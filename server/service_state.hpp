@@ -1,5 +1,5 @@
 #pragma once
-// What every route shares: the device, the render session and its caches, the uploaded
+// What every route shares: the device and the render session with its caches, the uploaded
 // probes and scenes, the render queue, recent results, metrics and the log.
 #include <atomic>
 #include <cstdint>
@@ -10,7 +10,7 @@
 #include "access_log.hpp"
 #include "bearer_auth.hpp"
 #include "cache/lru_cache.hpp"
-#include "gpu/context.hpp"
+#include "device_slot.hpp"
 #include "metrics.hpp"
 #include "probe_store.hpp"
 #include "render_job.hpp"
@@ -36,8 +36,6 @@ struct ServiceState {
   ServiceState();
   ~ServiceState();
   ServiceOptions options;
-  gpu::Context* gpu = nullptr;
-  std::unique_ptr<api::RenderSession> session;
   std::unique_ptr<ProbeStore> probes;
   std::unique_ptr<SceneStore> scenes;
   std::unique_ptr<RenderQueue> queue;
@@ -46,6 +44,7 @@ struct ServiceState {
   BearerAuth auth = BearerAuth::open();
   Metrics metrics;
   AccessLog log;
+  std::unique_ptr<DeviceSlot> device;  // after the log, which it writes to until it is gone
   std::atomic<bool> draining{false};
   // The built-in probe and scene, under the id "default".
   std::shared_ptr<const ProbeRecord> default_probe;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "cache/content_hash.hpp"
@@ -369,6 +370,88 @@ TEST(Disk, StoreIntoMissingDirectoryIsAnIoErrorNamingThePath) {
   ASSERT_FALSE(stored.ok());
   EXPECT_EQ(stored.error().code, pem::ErrorCode::Io);
   EXPECT_NE(stored.error().message.find((dir.path / "sub").string()), std::string::npos) << stored.error().message;
+}
+
+// Every line a cache logs, for the tests of what it cannot return as a value.
+struct LogLines {
+  std::vector<std::string> lines;
+  pem::LogSink sink() {
+    return [this](pem::LogLevel, std::string_view text) { lines.emplace_back(text); };
+  }
+  bool any_has(const std::string& part) const {
+    for (const auto& l : lines)
+      if (l.find(part) != std::string::npos) return true;
+    return false;
+  }
+};
+
+// The pid of a process that has exited and been reaped: what a killed writer's pid is.
+pid_t dead_pid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  return child;
+}
+
+TEST(Disk, OpeningRemovesPartialFilesOfWritersThatAreGoneAndKeepsLiveOnes) {
+  TempDir dir;
+  const fs::path stale = dir.path / ("ab.pemc.tmp." + std::to_string(dead_pid()) + ".0");
+  const fs::path live = dir.path / ("cd.pemc.tmp." + std::to_string(::getpid()) + ".3");
+  write_file(stale, bytes_of("half an entry"));
+  write_file(live, bytes_of("being written"));
+  LogLines log;
+  auto store = DiskCache::open(dir.path, 1, log.sink());
+  ASSERT_TRUE(store.ok());
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(log.any_has("removed 1 partial file")) << (log.lines.empty() ? "" : log.lines[0]);
+}
+
+TEST(Disk, ARejectedFileIsLoggedWithWhyItWasRemoved) {
+  TempDir dir;
+  LogLines log;
+  auto store = DiskCache::open(dir.path, 1, log.sink());
+  ASSERT_TRUE(store.ok());
+  ASSERT_TRUE(store->store("key", bytes_of("payload bytes")).ok());
+  auto bytes = read_file(store->path_for("key"));
+  bytes.back() ^= std::byte{1};
+  write_file(store->path_for("key"), bytes);
+  auto loaded = store->load("key");
+  ASSERT_TRUE(loaded.ok());
+  EXPECT_FALSE(loaded->has_value());
+  EXPECT_TRUE(log.any_has("checksum mismatch"));
+  EXPECT_TRUE(log.any_has(store->path_for("key").string()));
+}
+
+TEST(Disk, AFailedWriteIsCountedAndLoggedAndTheValueStillReturned) {
+  TempDir dir;
+  LogLines log;
+  auto store = DiskCache::open(dir.path / "sub", 1, log.sink());
+  ASSERT_TRUE(store.ok());
+  auto tier = disk_tier(dir.path);
+  tier.store = std::move(store).value();
+  Cache cache(1000, std::move(tier));
+  fs::remove_all(dir.path / "sub");
+  CountingBuild build;
+  auto value = cache.get_or_build("probe", build.for_key("probe"));
+  ASSERT_TRUE(value.ok());
+  EXPECT_EQ(**value, "value:probe");
+  EXPECT_EQ(cache.stats().disk_write_failures, 1u);
+  EXPECT_EQ(cache.stats().disk_errors, 1u);
+  EXPECT_NE(cache.last_disk_error().find("cannot create"), std::string::npos) << cache.last_disk_error();
+  EXPECT_TRUE(log.any_has("disk cache write failed"));
+}
+
+TEST(Cache, ClearDropsEntriesAndKeepsCounters) {
+  Cache cache(1000);
+  CountingBuild build;
+  ASSERT_TRUE(cache.get_or_build("a", build.for_key("a")).ok());
+  cache.clear();
+  EXPECT_EQ(cache.stats().entries, 0u);
+  EXPECT_EQ(cache.stats().bytes, 0u);
+  EXPECT_EQ(cache.stats().builds, 1u);
+  ASSERT_TRUE(cache.get_or_build("a", build.for_key("a")).ok());
+  EXPECT_EQ(build.calls, 2);
 }
 
 }  // namespace

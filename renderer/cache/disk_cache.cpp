@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <limits>
@@ -10,6 +11,7 @@
 #include <unistd.h>
 
 #include "cache/content_hash.hpp"
+#include "core/fault_injection.hpp"
 
 namespace pem {
 namespace {
@@ -62,6 +64,8 @@ Error io_error(const std::string& what, const fs::path& path, int err) {
   return make_error(ErrorCode::Io, what + " " + path.string() + ": " + std::strerror(err));
 }
 
+constexpr const char* kTemporaryMark = ".pemc.tmp.";
+
 // Unique within the machine: the pid separates processes, the counter threads and calls.
 fs::path temporary_path(const fs::path& final_path) {
   static std::atomic<uint64_t> counter{0};
@@ -69,29 +73,61 @@ fs::path temporary_path(const fs::path& final_path) {
                                      std::to_string(counter.fetch_add(1, std::memory_order_relaxed)));
 }
 
+// The writer's pid in a temporary file's name; 0 for any other name.
+pid_t writer_of(const std::string& name) {
+  const size_t mark = name.find(kTemporaryMark);
+  if (mark == std::string::npos) return 0;
+  const std::string rest = name.substr(mark + std::strlen(kTemporaryMark));
+  char* end = nullptr;
+  const long pid = std::strtol(rest.c_str(), &end, 10);
+  return end != rest.c_str() && *end == '.' && pid > 0 ? pid_t(pid) : 0;
+}
+
 }  // namespace
 
-DiskCache::DiskCache(fs::path dir, uint32_t format_version)
-    : dir_(std::move(dir)), format_version_(format_version), rejects_(std::make_unique<std::atomic<uint64_t>>(0)) {}
+DiskCache::DiskCache(fs::path dir, uint32_t format_version, LogSink log)
+    : dir_(std::move(dir)),
+      format_version_(format_version),
+      log_(std::move(log)),
+      rejects_(std::make_unique<std::atomic<uint64_t>>(0)) {}
 
-Expected<DiskCache> DiskCache::open(fs::path dir, uint32_t format_version) {
+Expected<DiskCache> DiskCache::open(fs::path dir, uint32_t format_version, LogSink log) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return make_error(ErrorCode::Io, "cannot create cache directory " + dir.string() + ": " + ec.message());
   if (!fs::is_directory(dir, ec))
     return make_error(ErrorCode::Io, "cache path " + dir.string() + " is not a directory");
-  return DiskCache(std::move(dir), format_version);
+  DiskCache cache(std::move(dir), format_version, std::move(log));
+  cache.sweep_partial_files();
+  return cache;
+}
+
+// A writer that is still running (this machine's pid) keeps its file; a reused pid only
+// delays the sweep to the next open.
+void DiskCache::sweep_partial_files() {
+  uint64_t removed = 0;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir_, ec)) {
+    const pid_t writer = writer_of(entry.path().filename().string());
+    if (writer == 0 || ::kill(writer, 0) == 0 || errno != ESRCH) continue;
+    std::error_code ignored;
+    if (fs::remove(entry.path(), ignored)) ++removed;
+  }
+  if (removed > 0 && log_)
+    log_(LogLevel::Warning, "disk cache " + dir_.string() + ": removed " + std::to_string(removed) +
+                                " partial file(s) left by writers that were stopped mid-write");
 }
 
 fs::path DiskCache::path_for(const std::string& key) const {
   return dir_ / (content_hash(bytes_of(key)).hex() + ".pemc");
 }
 
-void DiskCache::reject(const fs::path& path) {
+void DiskCache::reject(const fs::path& path, const char* why) {
   rejects_->fetch_add(1, std::memory_order_relaxed);
   // A failed delete is harmless: the next store for the key replaces the file.
   std::error_code ignored;
   fs::remove(path, ignored);
+  if (log_) log_(LogLevel::Warning, "disk cache: removed " + path.string() + " (" + why + "); it is built again");
 }
 
 Expected<std::optional<std::vector<std::byte>>> DiskCache::load(const std::string& key) {
@@ -110,30 +146,30 @@ Expected<std::optional<std::vector<std::byte>>> DiskCache::load(const std::strin
   std::array<std::byte, kPrefixSize> prefix;
   if (!read_exact(file.get(), prefix) || !std::equal(kMagic.begin(), kMagic.end(), prefix.begin()) ||
       get_le(prefix, 4, 4) != format_version_) {
-    reject(path);
+    reject(path, "truncated, or not a cache file of this format version");
     return Result{};
   }
   const uint64_t key_size = get_le(prefix, 8, 4);
   if (key_size != key.size() || file_size < kPrefixSize + key_size + kSuffixSize) {
-    reject(path);
+    reject(path, "another key, or truncated");
     return Result{};
   }
   std::vector<std::byte> stored_key(key_size);
   std::array<std::byte, kSuffixSize> suffix;
   if (!read_exact(file.get(), stored_key) || !std::equal(stored_key.begin(), stored_key.end(), bytes_of(key).begin()) ||
       !read_exact(file.get(), suffix) || get_le(suffix, 0, 8) != file_size - kPrefixSize - key_size - kSuffixSize) {
-    reject(path);
+    reject(path, "another key, or a size that is not the file's");
     return Result{};
   }
   std::vector<std::byte> payload(get_le(suffix, 0, 8));
   const ContentHash checksum{get_le(suffix, 8, 8), get_le(suffix, 16, 8)};
   if (!read_exact(file.get(), payload)) {
     if (std::ferror(file.get())) return io_error("cannot read", path, errno);
-    reject(path);  // shortened since it was measured
+    reject(path, "shortened while read");
     return Result{};
   }
   if (content_hash(payload) != checksum) {
-    reject(path);
+    reject(path, "checksum mismatch");
     return Result{};
   }
   return Result{std::move(payload)};
@@ -156,8 +192,13 @@ Status DiskCache::store(const std::string& key, std::span<const std::byte> paylo
   const fs::path temporary = temporary_path(path);
   File file(std::fopen(temporary.c_str(), "wbx"));
   if (!file) return io_error("cannot create", temporary, errno);
-  bool written = write_all(file.get(), header) && write_all(file.get(), payload);
+  // In two halves so that an injected kill leaves what a real one would: a partial file.
+  const size_t half = payload.size() / 2;
+  bool written = write_all(file.get(), header) && write_all(file.get(), payload.first(half));
+  if (written && inject_fault(Fault::CacheWriteKill) && std::fflush(file.get()) == 0) ::raise(SIGKILL);
+  written = written && write_all(file.get(), payload.subspan(half));
   int err = errno;
+  if (written && inject_fault(Fault::CacheWriteEnospc)) written = false, err = ENOSPC;
   // fclose flushes, so a full disk may only show here.
   if (std::fclose(file.release()) != 0 && written) written = false, err = errno;
   std::error_code ignored;

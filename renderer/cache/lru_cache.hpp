@@ -34,6 +34,7 @@ struct CacheStats {
   uint64_t disk_writes = 0;
   uint64_t disk_rejects = 0;  // disk files found bad (and deleted) or that failed to decode
   uint64_t disk_errors = 0;   // disk reads or writes that failed; the cache carried on without
+  uint64_t disk_write_failures = 0;  // of those, writes (a full disk): the value was still returned
 };
 
 // Encodes values for, and decodes them from, the disk. decode sees only checksum-verified
@@ -69,6 +70,8 @@ class LruCache {
   // The keys held in memory, most recently used first.
   std::vector<std::string> keys() const;
   size_t budget() const { return budget_; }
+  // Drops every entry held in memory (counters stay); no build may be in flight.
+  void clear();
   CacheStats stats() const;
   // The message of the latest failed disk read or write, empty if none.
   std::string last_disk_error() const;
@@ -85,7 +88,7 @@ class LruCache {
   Expected<std::pair<Value, size_t>> load_or_build(const std::string& key, const BuildFn& build);
   void insert_locked(const std::string& key, Value value, size_t bytes);
   void count(uint64_t CacheStats::*counter);
-  void disk_failed(const Error& error);
+  void disk_failed(const Error& error, bool writing);
 
   const size_t budget_;
   std::optional<DiskTier<V>> disk_;
@@ -149,7 +152,7 @@ template <class V>
 std::optional<std::pair<typename LruCache<V>::Value, size_t>> LruCache<V>::load_from_disk(const std::string& key) {
   auto bytes = disk_->store.load(key);
   if (!bytes.ok()) {
-    disk_failed(bytes.error());
+    disk_failed(bytes.error(), false);
     return std::nullopt;
   }
   if (!bytes->has_value()) return std::nullopt;
@@ -179,7 +182,7 @@ Expected<std::pair<typename LruCache<V>::Value, size_t>> LruCache<V>::load_or_bu
     if (stored.ok())
       count(&CacheStats::disk_writes);
     else
-      disk_failed(stored.error());
+      disk_failed(stored.error(), true);
   }
   return built;
 }
@@ -198,6 +201,15 @@ void LruCache<V>::insert_locked(const std::string& key, Value value, size_t byte
   order_.push_front(Entry{key, std::move(value), bytes});
   index_.emplace(key, order_.begin());
   stats_.bytes += bytes;
+}
+
+template <class V>
+void LruCache<V>::clear() {
+  std::lock_guard lock(mutex_);
+  assert(in_flight_.empty() && "a build in flight would insert into the cleared cache");
+  order_.clear();
+  index_.clear();
+  stats_.bytes = 0;
 }
 
 template <class V>
@@ -237,10 +249,17 @@ void LruCache<V>::count(uint64_t CacheStats::*counter) {
 }
 
 template <class V>
-void LruCache<V>::disk_failed(const Error& error) {
-  std::lock_guard lock(mutex_);
-  ++stats_.disk_errors;
-  last_disk_error_ = error.message;
+void LruCache<V>::disk_failed(const Error& error, bool writing) {
+  {
+    std::lock_guard lock(mutex_);
+    ++stats_.disk_errors;
+    if (writing) ++stats_.disk_write_failures;
+    last_disk_error_ = error.message;
+  }
+  // Swallowed here, so this is the only place an operator can hear of it.
+  if (const LogSink& log = disk_->store.log())
+    log(LogLevel::Warning, "disk cache " + std::string(writing ? "write" : "read") + " failed, served without it: " +
+                               error.message);
 }
 
 }  // namespace pem

@@ -6,6 +6,7 @@
 #include <optional>
 #include <cstring>
 
+#include "core/fault_injection.hpp"
 #include "gpu/compute_kernel.hpp"
 #include "gpu/vk_result.hpp"
 
@@ -242,6 +243,9 @@ Status Context::submit_and_wait(const std::function<void(VkCommandBuffer)>& reco
   if (result == VK_SUCCESS) {
     const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(submit_timeout_).count();
     result = vkWaitForFences(device_, 1, &fence, VK_TRUE, uint64_t(ns));
+    // Injected after the work really finished, so the caller's resources are idle as after a real fault.
+    if (result == VK_SUCCESS && inject_fault(Fault::DeviceLost)) result = VK_ERROR_DEVICE_LOST;
+    if (result == VK_SUCCESS && inject_fault(Fault::FenceTimeout)) result = VK_TIMEOUT;
     if (result == VK_TIMEOUT) {
       // The work may still be running: wait it out before freeing what it uses.
       vkQueueWaitIdle(queue_);

@@ -147,10 +147,11 @@ Expected<std::shared_ptr<const ProbeLighting>> decode_lighting(std::span<const s
 }
 
 Expected<std::unique_ptr<LightingCache>> LightingCache::create(size_t byte_budget,
-                                                               const std::optional<std::filesystem::path>& disk_dir) {
+                                                               const std::optional<std::filesystem::path>& disk_dir,
+                                                               LogSink log) {
   std::optional<DiskTier<ProbeLighting>> tier;
   if (disk_dir) {
-    PEM_TRY(store, DiskCache::open(*disk_dir, kLightingFormatVersion));
+    PEM_TRY(store, DiskCache::open(*disk_dir, kLightingFormatVersion, std::move(log)));
     tier = DiskTier<ProbeLighting>{std::move(store), encode_lighting, decode_lighting};
   }
   return std::unique_ptr<LightingCache>(new LightingCache(byte_budget, std::move(tier)));

@@ -48,9 +48,10 @@ Expected<std::shared_ptr<const ProbeLighting>> decode_lighting(std::span<const s
 
 class LightingCache {
  public:
-  // `disk_dir` empty: memory only.
+  // `disk_dir` empty: memory only. `log` hears what the disk tier swallows (disk_cache.hpp).
   static Expected<std::unique_ptr<LightingCache>> create(size_t byte_budget,
-                                                         const std::optional<std::filesystem::path>& disk_dir);
+                                                         const std::optional<std::filesystem::path>& disk_dir,
+                                                         LogSink log = {});
   Expected<std::shared_ptr<const ProbeLighting>> get(gpu::Context& ctx, const Image& probe,
                                                      const ProbeLightingParams& params);
   // The same with the key already made (lighting_cache_key), for callers that key more on it.
@@ -58,6 +59,7 @@ class LightingCache {
   Expected<std::shared_ptr<const ProbeLighting>> get(gpu::Context& ctx, const Image& probe, const std::string& key,
                                                      const ProbeLightingParams& params, bool* built = nullptr);
   CacheStats stats() const { return cache_.stats(); }
+  std::string last_disk_error() const { return cache_.last_disk_error(); }
   std::vector<std::string> keys() const { return cache_.keys(); }
   size_t budget() const { return cache_.budget(); }
 

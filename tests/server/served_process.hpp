@@ -1,12 +1,16 @@
 #pragma once
 // `pemrender serve` as its own process on a free loopback port, for what only a process
 // shows: signals, exit status, and state that must survive a restart.
+#include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <cstdio>
+#include <filesystem>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,8 +20,11 @@ namespace pem::testing {
 
 class ServedProcess {
  public:
-  // Starts `pemrender serve --listen 127.0.0.1:0 <args>` and reads the port it prints.
-  explicit ServedProcess(const std::vector<std::string>& args) {
+  // Starts `pemrender serve --listen 127.0.0.1:0 <args>` and reads the port it prints;
+  // `environment` ("NAME=value") is added to the test's, and stderr (the service's JSON
+  // log) goes to `log` when one is named.
+  explicit ServedProcess(const std::vector<std::string>& args, const std::vector<std::string>& environment = {},
+                         const std::filesystem::path& log = {}) {
     int out[2];
     if (::pipe(out) != 0) return;
     pid_ = ::fork();
@@ -25,6 +32,14 @@ class ServedProcess {
       ::dup2(out[1], STDOUT_FILENO);
       ::close(out[0]);
       ::close(out[1]);
+      if (!log.empty()) {
+        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+        if (fd >= 0) ::dup2(fd, STDERR_FILENO);
+      }
+      for (const std::string& variable : environment) {
+        const auto equals = variable.find('=');
+        ::setenv(variable.substr(0, equals).c_str(), variable.substr(equals + 1).c_str(), 1);
+      }
       // Under LeakSanitizer lavapipe's instance teardown leaks 112 bytes after its module is
       // unloaded, where no suppression can name it, and that would set the exit status; the
       // in-process service tests keep leak checking on for the service's own code.
@@ -56,6 +71,7 @@ class ServedProcess {
   }
 
   int port() const { return port_; }
+  pid_t pid() const { return pid_; }
   bool started() const { return port_ > 0; }
   httplib::Client client() const {
     httplib::Client c("127.0.0.1", port_);
@@ -71,11 +87,35 @@ class ServedProcess {
     exited_ = true;
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
+  // Polls GET /readyz until it answers 200: the time that took from `since`, in seconds,
+  // or a negative number when it did not within `limit`.
+  double wait_ready(std::chrono::steady_clock::time_point since,
+                    std::chrono::seconds limit = std::chrono::seconds(60)) const {
+    while (std::chrono::steady_clock::now() - since < limit) {
+      auto r = client().Get("/readyz");
+      if (r && r->status == 200) return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return -1.0;
+  }
 
  private:
   pid_t pid_ = -1;
   int port_ = 0;
   bool exited_ = false;
 };
+
+// A folder of the test's own, empty (unique across test processes running at once).
+inline std::filesystem::path fresh_folder(const std::string& name) {
+  const auto path = std::filesystem::temp_directory_path() / ("pem-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(path);
+  return path;
+}
+
+// Whether GET /metrics has a line starting with `series` (name, labels and value).
+inline bool metric_reads(const ServedProcess& p, const std::string& series) {
+  auto r = p.client().Get("/metrics");
+  return r && (r->body.rfind(series, 0) == 0 || r->body.find("\n" + series) != std::string::npos);
+}
 
 }  // namespace pem::testing

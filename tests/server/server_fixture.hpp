@@ -21,7 +21,11 @@ class ServerTest : public GpuTest {
   // Starts the service with `options` (its port is replaced by a free one).
   void start(server::ServiceOptions options = {}) {
     options.port = 0;
-    auto created = server::Service::create(gpu(), options);
+    // The shared context, lent: a recreation after a device loss gets the same one back.
+    const server::DeviceOpener lend = [ctx = &gpu()]() -> Expected<std::shared_ptr<gpu::Context>> {
+      return std::shared_ptr<gpu::Context>(std::shared_ptr<void>(), ctx);
+    };
+    auto created = server::Service::create(lend, options);
     ASSERT_TRUE(created.ok()) << created.error().message;
     service_ = std::move(*created);
     auto port = service_->bind();

@@ -10,17 +10,6 @@
 namespace pem::testing {
 namespace {
 
-std::filesystem::path fresh_folder(const std::string& name) {
-  const auto path = std::filesystem::temp_directory_path() / ("pem-" + name + "-" + std::to_string(::getpid()));
-  std::filesystem::remove_all(path);
-  return path;
-}
-
-bool metric_reads(const ServedProcess& p, const std::string& series) {
-  auto r = p.client().Get("/metrics");
-  return r && r->body.find(series) != std::string::npos;
-}
-
 TEST(ServedProcess, SigtermFinishesTheRenderInFlightAndExitsZero) {
   ServedProcess served({});
   ASSERT_TRUE(served.started());
