@@ -48,12 +48,15 @@ std::string upload_probe(const ServedProcess& p, const std::string& bytes) {
   return r && (r->status == 201 || r->status == 200) ? nlohmann::json::parse(r->body)["id"].get<std::string>() : "";
 }
 
-// What a service that met no fault answers: the image every recovery must match.
-std::string fresh_render(const nlohmann::json& body, const std::string& probe = {}) {
-  ServedProcess fresh({});
-  if (!fresh.started() || (!probe.empty() && upload_probe(fresh, probe).empty())) return "no fresh service";
-  auto r = render(fresh, body);
-  return r && r->status == 200 ? r->body : "no fresh render";
+// What a service that met no fault answers: the image every recovery must match. On a
+// thread of its own, so that it starts while the test's own service does.
+std::future<std::string> fresh_render(const nlohmann::json& body, const std::string& probe = {}) {
+  return std::async(std::launch::async, [body, probe] {
+    ServedProcess fresh({});
+    if (!fresh.started() || (!probe.empty() && upload_probe(fresh, probe).empty())) return std::string("no service");
+    auto r = render(fresh, body);
+    return r && r->status == 200 ? r->body : std::string("no render");
+  });
 }
 
 // Files in `dir` whose names contain `part`.
@@ -73,7 +76,7 @@ void expect_clean_log(const std::string& log, const std::vector<std::string>& ev
 // The faulted render answers 503 naming the fault; the next one, on a reopened device, is the
 // fresh service's image, from the stacks built before the fault.
 void expect_recovery_from(const std::string& fault, const std::string& named) {
-  const std::string expected = fresh_render(kRender);
+  auto expected = fresh_render(kRender);
   const fs::path log = fresh_folder("fault-log");
   ServedProcess served({}, {"PEM_FAULT_INJECT=" + fault}, log);
   ASSERT_TRUE(served.started());
@@ -85,7 +88,7 @@ void expect_recovery_from(const std::string& fault, const std::string& named) {
   auto next = render(served, kRender);
   ASSERT_TRUE(next);
   EXPECT_EQ(next->status, 200) << next->body;
-  EXPECT_TRUE(next->body == expected) << "the render after the recovery differs from a fresh service's";
+  EXPECT_TRUE(next->body == expected.get()) << "the render after the recovery differs from a fresh service's";
   EXPECT_EQ(next->get_header_value("X-PEM-Cache"), "hit");
   EXPECT_TRUE(metric_reads(served, "pemrender_device_recreations_total 1\n"));
   EXPECT_GT(served.wait_ready(Clock::now()), 0.0);
@@ -95,13 +98,15 @@ void expect_recovery_from(const std::string& fault, const std::string& named) {
   fs::remove(log);
 }
 
+// The 12th submission falls in the frame passes of the first render, after the default
+// probe's PEM build (9 submissions at draft): the next render must find those stacks kept.
 TEST(ServedFaults, ALostDeviceFailsThatRenderWith503AndTheNextRendersOnAFreshDevice) {
-  expect_recovery_from("device_lost:5", "the device was lost during the render (GPU submission failed: "
+  expect_recovery_from("device_lost:12", "the device was lost during the render (GPU submission failed: "
                                         "VK_ERROR_DEVICE_LOST");
 }
 
 TEST(ServedFaults, AFenceTimeoutFailsThatRenderWith503AndTheNextRendersOnAFreshDevice) {
-  expect_recovery_from("fence_timeout:5", "the render timed out on the device (GPU work did not finish within");
+  expect_recovery_from("fence_timeout:12", "the render timed out on the device (GPU work did not finish within");
 }
 
 // The first service dies with a render in flight; a second on the same folder is ready within
@@ -110,10 +115,12 @@ TEST(ServedFaults, ARestartAfterASigkillMidRenderIsReadyWithinSecondsAndRendersA
   const fs::path cache = fresh_folder("kill-render");
   const std::string probe_bytes = small_probe_exr(0.3f);
   nlohmann::json body{{"width", 96}, {"height", 64}, {"quality", "draft"}};
+  std::future<std::string> expected;
   {
     ServedProcess first({"--cache-dir", cache.string()});
     ASSERT_TRUE(first.started());
     body["probe"] = upload_probe(first, probe_bytes);
+    expected = fresh_render(body, probe_bytes);
     auto in_flight = std::async(std::launch::async, [&] { return render(first, body).error(); });
     for (int i = 0; i < 1000 && !metric_reads(first, "pemrender_renders_in_flight 1\n"); ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
@@ -121,6 +128,7 @@ TEST(ServedFaults, ARestartAfterASigkillMidRenderIsReadyWithinSecondsAndRendersA
     EXPECT_EQ(first.wait_exit(), -1);
     in_flight.wait();
   }
+  expected.wait();  // not to share the machine with the restart it times
   const auto start = Clock::now();
   const fs::path log = fresh_folder("kill-render-log");
   ServedProcess second({"--cache-dir", cache.string()}, {}, log);
@@ -134,7 +142,7 @@ TEST(ServedFaults, ARestartAfterASigkillMidRenderIsReadyWithinSecondsAndRendersA
   auto r = render(second, body);
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200) << r->body;
-  EXPECT_TRUE(r->body == fresh_render(body, probe_bytes)) << "the restarted service's render differs";
+  EXPECT_TRUE(r->body == expected.get()) << "the restarted service's render differs from a fresh service's";
   EXPECT_EQ(files_with(cache / "lighting", ".tmp."), 0u);
   second.signal(SIGTERM);
   EXPECT_EQ(second.wait_exit(), 0);
@@ -238,7 +246,7 @@ TEST(ServedFaults, TruncatedAndCorruptCacheEntriesAreRemovedCountedAndRebuiltNev
 // is counted, logged and said by /readyz, which stays ready.
 void expect_renders_despite_failing_writes(const fs::path& cache, const std::vector<std::string>& environment,
                                            const std::function<void()>& fill_disk, const std::string& error) {
-  const std::string expected = fresh_render(kRender);
+  auto expected = fresh_render(kRender);
   const fs::path log = fresh_folder("full-disk-log");
   ServedProcess served({"--cache-dir", cache.string()}, environment, log);
   ASSERT_TRUE(served.started());
@@ -246,7 +254,7 @@ void expect_renders_despite_failing_writes(const fs::path& cache, const std::vec
   auto r = render(served, kRender);
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200) << r->body;
-  EXPECT_TRUE(r->body == expected) << "the render differs from a fresh service's";
+  EXPECT_TRUE(r->body == expected.get()) << "the render differs from a fresh service's";
   EXPECT_TRUE(metric_reads(served, "pemrender_cache_disk_write_failures_total{cache=\"lighting\"} 1\n"));
   auto ready = served.client().Get("/readyz");
   ASSERT_TRUE(ready);
