@@ -75,7 +75,7 @@ paths:
                     properties:
                       writes: {type: integer, minimum: 0}
                       write_failures: {type: integer, minimum: 0}
-                      rejects: {type: integer, minimum: 0, description: Files found truncated or corrupt, removed and rebuilt.}
+                      rejects: {type: integer, minimum: 0, description: 'Files found truncated or corrupt: removed and rebuilt, never used.'}
                       last_error: {type: string}
         '503': {$ref: '#/components/responses/Unavailable'}
   /metrics:
