@@ -151,14 +151,14 @@ Expected<std::optional<std::vector<std::byte>>> DiskCache::load(const std::strin
   }
   const uint64_t key_size = get_le(prefix, 8, 4);
   if (key_size != key.size() || file_size < kPrefixSize + key_size + kSuffixSize) {
-    reject(path, "another key, or truncated");
+    reject(path, "truncated, or written for another key");
     return Result{};
   }
   std::vector<std::byte> stored_key(key_size);
   std::array<std::byte, kSuffixSize> suffix;
   if (!read_exact(file.get(), stored_key) || !std::equal(stored_key.begin(), stored_key.end(), bytes_of(key).begin()) ||
       !read_exact(file.get(), suffix) || get_le(suffix, 0, 8) != file_size - kPrefixSize - key_size - kSuffixSize) {
-    reject(path, "another key, or a size that is not the file's");
+    reject(path, "truncated, or written for another key");
     return Result{};
   }
   std::vector<std::byte> payload(get_le(suffix, 0, 8));

@@ -235,7 +235,7 @@ TEST(ServedFaults, TruncatedAndCorruptCacheEntriesAreRemovedCountedAndRebuiltNev
   second.signal(SIGTERM);
   EXPECT_EQ(second.wait_exit(), 0);
   const std::string text = read_text(log);
-  EXPECT_TRUE(has(text, "another key, or truncated") || has(text, "a size that is not the file's")) << text;
+  EXPECT_TRUE(has(text, "(truncated, or written for another key)")) << text;
   EXPECT_TRUE(has(text, "checksum mismatch")) << text;
   expect_clean_log(text, {"cache"});
   fs::remove_all(cache);
