@@ -29,8 +29,66 @@ tags:
   - name: batch
     description: Many renders as one job, their images as one zip.
   - name: operations
-    description: Health, readiness and metrics.
+    description: Health, readiness, metrics and the service's state.
+  - name: page
+    description: The page for people (docs/page.md), served from files embedded in the binary.
 paths:
+  /:
+    get:
+      tags: [page]
+      operationId: getPage
+      summary: The page for people; upload, render, compare.
+      description: |
+        Public even with `--token-file`: it holds no data, and sends the token a person
+        types in with its calls to `/v1`. Strict Content-Security-Policy (its own files only).
+      security: [{}]
+      parameters:
+        - $ref: '#/components/parameters/IfNoneMatch'
+      responses:
+        '200':
+          description: The page.
+          headers:
+            ETag: {$ref: '#/components/headers/AssetETag'}
+            Content-Security-Policy: {$ref: '#/components/headers/ContentSecurityPolicy'}
+          content:
+            text/html:
+              schema: {type: string}
+        '304':
+          description: The copy named by If-None-Match is current.
+          headers:
+            ETag: {$ref: '#/components/headers/AssetETag'}
+  /web/{file}:
+    parameters:
+      - name: file
+        in: path
+        required: true
+        description: A file of the page (server/web/), e.g. `page.js`.
+        schema: {type: string, pattern: '^[A-Za-z0-9_.-]+$'}
+    get:
+      tags: [page]
+      operationId: getPageFile
+      summary: The page's stylesheet, JavaScript modules and icon.
+      security: [{}]
+      parameters:
+        - $ref: '#/components/parameters/IfNoneMatch'
+      responses:
+        '200':
+          description: The file, typed by its extension.
+          headers:
+            ETag: {$ref: '#/components/headers/AssetETag'}
+            Content-Security-Policy: {$ref: '#/components/headers/ContentSecurityPolicy'}
+          content:
+            text/javascript:
+              schema: {type: string}
+            text/css:
+              schema: {type: string}
+            image/svg+xml:
+              schema: {type: string}
+        '304':
+          description: The copy named by If-None-Match is current.
+          headers:
+            ETag: {$ref: '#/components/headers/AssetETag'}
+        '404': {$ref: '#/components/responses/NotFound'}
   /healthz:
     get:
       tags: [operations]
@@ -79,6 +137,19 @@ paths:
           content:
             text/plain:
               schema: {type: string}
+  /v1/status:
+    get:
+      tags: [operations]
+      operationId: getStatus
+      summary: The device, the render queue, the caches and the uploads held, as JSON.
+      description: What `/metrics` samples (and the request limits), for a page or a script.
+      responses:
+        '200':
+          description: The state now.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Status'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
   /v1/probes:
     post:
       tags: [probes]
@@ -477,6 +548,12 @@ components:
     ETag:
       description: Hash of the request, its input ids and the renderer version.
       schema: {type: string}
+    AssetETag:
+      description: Hash of the file's bytes.
+      schema: {type: string}
+    ContentSecurityPolicy:
+      description: Scripts, styles and connections to this origin only; images also from blob and data URLs.
+      schema: {type: string}
   schemas:
     Problem:
       type: object
@@ -488,6 +565,57 @@ components:
         status: {type: integer, minimum: 400, maximum: 599}
         detail: {type: string}
         field: {type: string, description: The JSON path of the request field at fault.}
+    Status:
+      type: object
+      required: [version, draining, device, queue, caches, stored, resident_bytes, limits]
+      properties:
+        version: {type: string}
+        draining: {type: boolean, description: SIGTERM came; no new work is taken.}
+        device:
+          type: object
+          required: [name, type, driver, vulkan]
+          properties:
+            name: {type: string}
+            type: {type: string, enum: [discrete, integrated, virtual, cpu, other]}
+            driver: {type: string}
+            vulkan: {type: string, description: The device's Vulkan version.}
+        queue:
+          type: object
+          required: [depth, capacity, running, workers]
+          properties:
+            depth: {type: integer, minimum: 0, description: Renders waiting to start.}
+            capacity: {type: integer, minimum: 1}
+            running: {type: integer, minimum: 0}
+            workers: {type: integer, minimum: 1, description: Renders that run at once.}
+        caches:
+          type: array
+          items:
+            type: object
+            required: [name, entries, bytes, budget_bytes, hits, misses, evictions]
+            properties:
+              name: {type: string, enum: [probes, lighting, scenes, shadow_maps, results]}
+              entries: {type: integer, minimum: 0}
+              bytes: {type: integer, minimum: 0}
+              budget_bytes: {type: integer, minimum: 0}
+              hits: {type: integer, minimum: 0}
+              misses: {type: integer, minimum: 0}
+              evictions: {type: integer, minimum: 0}
+        stored:
+          type: object
+          required: [probes, scenes]
+          properties:
+            probes: {type: integer, minimum: 0, description: Uploaded probes (not counting `default`).}
+            scenes: {type: integer, minimum: 0}
+        resident_bytes: {type: integer, minimum: 0}
+        limits:
+          type: object
+          required: [body_bytes, output_pixels, lights, shadow_map_size, reference_samples]
+          properties:
+            body_bytes: {type: integer}
+            output_pixels: {type: integer}
+            lights: {type: integer}
+            shadow_map_size: {type: integer}
+            reference_samples: {type: integer}
     Probe:
       type: object
       required: [id, width, height, peak, mean, energy, notes]
@@ -543,6 +671,9 @@ components:
         warnings:
           type: array
           items: {type: string}
+        view:
+          $ref: '#/components/schemas/Camera'
+          description: The camera a request without one renders from (the scene's own, else the automatic view).
     DiffReport:
       type: object
       description: Every metric, the verdict, its reasons, the worst pixel and the thresholds used (docs/diff.md).
@@ -589,6 +720,14 @@ components:
               error: {type: string}
               render_ms: {type: number}
               bytes: {type: integer}
+    Camera:
+      type: object
+      required: [position, target]
+      properties:
+        position: {$ref: '#/components/schemas/Vec3'}
+        target: {$ref: '#/components/schemas/Vec3'}
+        up: {$ref: '#/components/schemas/Vec3'}
+        yfov_deg: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 180}
     Vec3:
       type: array
       items: {type: number}
@@ -603,13 +742,7 @@ components:
         scene: {type: string, description: A scene id or `default`.}
         probe: {type: string, description: A probe id or `default`.}
         probe_rotation_deg: {type: number}
-        camera:
-          type: object
-          properties:
-            position: {$ref: '#/components/schemas/Vec3'}
-            target: {$ref: '#/components/schemas/Vec3'}
-            up: {$ref: '#/components/schemas/Vec3'}
-            yfov_deg: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 180}
+        camera: {$ref: '#/components/schemas/Camera'}
         width: {type: integer, minimum: 1}
         height: {type: integer, minimum: 1}
         quality: {type: string, enum: [draft, balanced, high, reference]}

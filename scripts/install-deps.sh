@@ -10,6 +10,9 @@ packages=(
   libglm-dev libtinygltf-dev libopenimageio-dev
   libcpp-httplib-dev nlohmann-json3-dev libgtest-dev libembree-dev libcli11-dev zlib1g-dev
   python3-matplotlib prometheus nginx
+  # The page's browser tests (tests/web): playwright-core drives this chromium, headless;
+  # the font gives its screenshots text without recommends.
+  chromium fonts-dejavu-core
 )
 # The tests' npm tools (scripts/install-test-tools.sh) need npm; a Node.js installed
 # otherwise (with its own npm) is kept.

@@ -45,6 +45,7 @@ class ProbeStore {
   // texel, the bad header); more texels than the limit: LimitExceeded.
   Expected<StoredProbe> put(std::span<const uint8_t> bytes, const ServiceLimits& limits);
   std::shared_ptr<const ProbeRecord> find(const std::string& id) const;
+  size_t count() const { return records_.size(); }  // the uploads it holds
   bool remove(const std::string& id);
 
  private:

@@ -20,6 +20,10 @@ class RecordIndex {
     const auto it = records_.find(id);
     return it == records_.end() ? nullptr : it->second;
   }
+  size_t size() const {
+    std::lock_guard lock(mutex_);
+    return records_.size();
+  }
   // The first record stored under an id stays: returns it, and whether it is this one.
   std::pair<std::shared_ptr<const Record>, bool> insert(const std::string& id, std::shared_ptr<const Record> record) {
     std::lock_guard lock(mutex_);

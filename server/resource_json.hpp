@@ -9,5 +9,7 @@ namespace pem::server {
 
 nlohmann::json probe_json(const ProbeRecord& probe);
 nlohmann::json scene_json(const SceneRecord& scene);
+// {position, target, up, yfov_deg}: the request's camera field.
+nlohmann::json camera_json(const Camera& camera);
 
 }  // namespace pem::server

@@ -12,6 +12,8 @@ std::vector<Route> scene_routes(ServiceState& state);   // /v1/scenes...
 std::vector<Route> render_routes(ServiceState& state);  // /v1/renders, /v1/render
 std::vector<Route> batch_routes(ServiceState& state);   // /v1/batch...
 std::vector<Route> diff_routes(ServiceState& state);    // /v1/diff
+std::vector<Route> status_routes(ServiceState& state);  // /v1/status
+std::vector<Route> page_routes(ServiceState& state);    // /, /web/{file}: the page (server/web/)
 
 // The scene files of a multipart body, each named by the URI the glTF uses (the part's
 // field name, else its file name); fields in `skip` are not scene files.

@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cache/content_hash.hpp"
+#include "resource_json.hpp"
+#include "scene_inputs.hpp"
 #include "scene/gltf_import.hpp"
 #include "scene/gltf_preflight.hpp"
 #include "scene/uri_policy.hpp"
@@ -72,13 +74,20 @@ std::vector<std::string> extensions_used(const std::filesystem::path& file, uint
 }
 
 nlohmann::json to_json(const SceneRecord& r) {
-  return {{"id", r.id},
-          {"triangles", r.triangles},
-          {"materials", r.materials},
-          {"bounds", {{"min", r.bounds_min}, {"max", r.bounds_max}}},
-          {"extensions_used", r.extensions_used},
-          {"warnings", r.warnings},
-          {"file", r.file.filename().string()}};
+  nlohmann::json j = {{"id", r.id},
+                      {"triangles", r.triangles},
+                      {"materials", r.materials},
+                      {"bounds", {{"min", r.bounds_min}, {"max", r.bounds_max}}},
+                      {"extensions_used", r.extensions_used},
+                      {"warnings", r.warnings},
+                      {"file", r.file.filename().string()}};
+  if (r.view) j["view"] = camera_json(*r.view);
+  return j;
+}
+
+glm::dvec3 vec3_of(const nlohmann::json& j) {
+  const auto a = j.get<std::array<double, 3>>();
+  return {a[0], a[1], a[2]};
 }
 
 std::shared_ptr<const SceneRecord> from_json(const nlohmann::json& j, const std::filesystem::path& folder) {
@@ -91,6 +100,11 @@ std::shared_ptr<const SceneRecord> from_json(const nlohmann::json& j, const std:
   r->extensions_used = j.at("extensions_used").get<std::vector<std::string>>();
   r->warnings = j.at("warnings").get<std::vector<std::string>>();
   r->file = folder / r->id / j.at("file").get<std::string>();
+  if (j.contains("view")) {
+    const auto& v = j.at("view");
+    r->view = Camera{vec3_of(v.at("position")), vec3_of(v.at("target")), vec3_of(v.at("up")),
+                     v.at("yfov_deg").get<double>()};
+  }
   return r;
 }
 
@@ -140,6 +154,7 @@ Expected<StoredScene> SceneStore::put(const std::vector<ScenePart>& parts, const
   }
   record->extensions_used = extensions_used(main_file, limits.body_bytes);
   record->warnings = scene->warnings;
+  record->view = api::view_camera(std::nullopt, *scene);
   record->file = final_folder / main_file.lexically_relative(staging);
 
   std::filesystem::rename(staging, final_folder, ec);

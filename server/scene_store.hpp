@@ -8,10 +8,12 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/expected.hpp"
+#include "frame/camera.hpp"
 #include "record_index.hpp"
 #include "service_options.hpp"
 
@@ -30,6 +32,9 @@ struct SceneRecord {
   std::vector<std::string> extensions_used;
   std::vector<std::string> warnings;
   std::filesystem::path file;  // the main .gltf/.glb in the scene's folder
+  // The camera a request without one renders from (the scene's own, else the automatic
+  // view), where a page starts orbiting; absent in records from before it was kept.
+  std::optional<Camera> view;
 };
 
 struct StoredScene {
@@ -46,6 +51,7 @@ class SceneStore {
   // the upload lacks, LimitExceeded) for a scene that cannot be used.
   Expected<StoredScene> put(const std::vector<ScenePart>& parts, const ServiceLimits& limits);
   std::shared_ptr<const SceneRecord> find(const std::string& id) const;
+  size_t count() const { return records_.size(); }  // the uploads it holds
   bool remove(const std::string& id);
 
  private:

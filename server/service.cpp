@@ -14,6 +14,7 @@
 #include "batch_jobs.hpp"
 #include "routes.hpp"
 #include "scene/default_scene.hpp"
+#include "scene_inputs.hpp"
 #include "service_state.hpp"
 
 namespace pem::server {
@@ -36,6 +37,7 @@ std::shared_ptr<const SceneRecord> default_scene_record() {
     r->bounds_max[size_t(i)] = scene.bounds.max[i];
   }
   r->warnings = scene.warnings;
+  r->view = api::view_camera(std::nullopt, scene);
   r->file = "default";
   return r;
 }
@@ -146,7 +148,7 @@ Expected<std::unique_ptr<Service>> Service::create(gpu::Context& gpu, const Serv
   service->http_ = std::make_unique<httplib::Server>();
   configure_http(*service->http_, *state);
   for (auto routes : {health_routes(*state), probe_routes(*state), scene_routes(*state), render_routes(*state),
-                      batch_routes(*state), diff_routes(*state)}) {
+                      batch_routes(*state), diff_routes(*state), status_routes(*state), page_routes(*state)}) {
     add_routes(*service->http_, *state, routes);
     for (const Route& r : routes) service->route_names_.push_back(r.name);
   }

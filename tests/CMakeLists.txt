@@ -36,3 +36,4 @@ foreach(check quality_figure_is_a_png_of_the_documented_size pem_build_figure_is
 endforeach()
 add_subdirectory(deploy)
 add_subdirectory(bad-input)
+add_subdirectory(web)

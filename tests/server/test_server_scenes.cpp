@@ -147,6 +147,23 @@ TEST_F(ServerScenes, DeleteForgetsTheScene) {
   EXPECT_EQ(r->status, 404);
 }
 
+// The page orbits from `view`: naming it as the camera must change nothing in the image.
+TEST_F(ServerScenes, TheViewIsTheCameraARequestWithoutOneRendersFrom) {
+  const std::string uploaded = body_json(client().Post("/v1/scenes", two_quads_parts()))["id"];
+  for (const std::string& id : {std::string("default"), uploaded}) {
+    const auto scene = body_json(client().Get("/v1/scenes/" + id));
+    ASSERT_TRUE(scene.contains("view")) << id;
+    nlohmann::json request{{"scene", id}, {"width", 32}, {"height", 32}, {"quality", "draft"}};
+    auto without = client().Post("/v1/renders", request.dump(), "application/json");
+    request["camera"] = scene["view"];
+    auto with = client().Post("/v1/renders", request.dump(), "application/json");
+    ASSERT_TRUE(without && with);
+    ASSERT_EQ(with->status, 200) << with->body;
+    EXPECT_NE(with->get_header_value("ETag"), without->get_header_value("ETag"));
+    EXPECT_TRUE(with->body == without->body) << id << ": the images differ";
+  }
+}
+
 class ServerSceneLimits : public ServerTest {};
 
 TEST_F(ServerSceneLimits, MoreTrianglesThanTheLimitIs413) {
