@@ -78,6 +78,12 @@ async function chooseProbe(id, name, record) {
   await showPartition(partitionLights, true);
 }
 
+// Reads the chosen scene and probe again (after a token was typed in, say).
+export async function reloadInputs() {
+  await reporting('Loading the scene', () => chooseScene(inputs.scene.id, inputs.scene.name));
+  await reporting('Loading the probe', () => chooseProbe(inputs.probe.id, inputs.probe.name));
+}
+
 // Wires the controls; `changed` runs after a new scene or probe is in place.
 export async function setUpInputs(lights, changed) {
   partitionLights = lights;
@@ -110,14 +116,14 @@ export async function setUpInputs(lights, changed) {
   });
   $('scene-default').addEventListener('click', async () => {
     $('scene-file').value = '';
-    if (await reporting('Loading the built-in scene', () => chooseScene('default', 'The built-in scene').then(() => true)))
+    if (await reporting('Loading the scene', () => chooseScene('default', 'The built-in scene').then(() => true)))
       changed('scene');
   });
   $('probe-default').addEventListener('click', async () => {
     $('probe-file').value = '';
-    if (await reporting('Loading the built-in sky', () => chooseProbe('default', 'The built-in sky').then(() => true)))
+    if (await reporting('Loading the probe', () => chooseProbe('default', 'The built-in sky').then(() => true)))
       changed('probe');
   });
-  await reporting('Loading the built-in scene', () => chooseScene('default', 'The built-in scene'));
-  await reporting('Loading the built-in sky', () => chooseProbe('default', 'The built-in sky'));
+  await reporting('Loading the scene', () => chooseScene('default', 'The built-in scene'));
+  await reporting('Loading the probe', () => chooseProbe('default', 'The built-in sky'));
 }

@@ -2,7 +2,7 @@
 // asks for one more, with the settings as they are when it starts.
 import { reporting, useTokenInput } from './api.js';
 import { runCompare, setUpCompare } from './compare.js';
-import { inputs, setUpInputs, showPartition } from './inputs.js';
+import { inputs, reloadInputs, setUpInputs, showPartition } from './inputs.js';
 import { Orbit, attachOrbit } from './orbit.js';
 import { fetchRender, lightCount, renderRequest, settings, showRender } from './render.js';
 import { refreshStatus } from './status.js';
@@ -63,7 +63,16 @@ function showView() {
   $('view-angles').textContent = orbit.describe();
 }
 
+// ?quality=draft&size=128 (any field of the settings form, by name) sets it before the
+// first render: a link can open the page at the settings it names.
+function settingsFromAddress() {
+  const params = new URLSearchParams(location.search);
+  for (const element of $('settings').elements)
+    if (element.name && params.has(element.name)) element.value = params.get(element.name);
+}
+
 async function start() {
+  settingsFromAddress();
   useTokenInput($('token'));
   setUpCompare();
   showOutputs();
@@ -93,6 +102,13 @@ async function start() {
     updateStatus();
   });
   $('status-refresh').addEventListener('click', updateStatus);
+  $('token').addEventListener('change', async () => {
+    await reloadInputs();
+    orbit.setScene(inputs.scene.record);
+    showView();
+    updateStatus();
+    autoRender();
+  });
   setInterval(() => {
     if (document.visibilityState === 'visible') updateStatus();
   }, 15000);

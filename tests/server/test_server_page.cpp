@@ -71,7 +71,8 @@ TEST_F(ServerPage, ThePageNamesNoFileOutsideItself) {
   EXPECT_GE(seen, 3);
   const std::regex import(R"re(from '\./([^']+)')re");
   for (const server::WebAsset& asset : server::web_assets()) {
-    const std::string text(asset.bytes);
+    // The SVG namespace is a name, not an address anything is fetched from.
+    const std::string text = std::regex_replace(std::string(asset.bytes), std::regex(R"(xmlns="[^"]*")"), "");
     EXPECT_EQ(text.find("http://"), std::string::npos) << asset.name;
     EXPECT_EQ(text.find("https://"), std::string::npos) << asset.name;
     for (auto it = std::sregex_iterator(text.begin(), text.end(), import); it != std::sregex_iterator(); ++it)

@@ -58,7 +58,8 @@ before(async () => {
     if (message.type() === 'error' && !message.text().startsWith('Failed to load resource'))
       pageErrors.push(message.text());
   });
-  await page.goto(`${base}/`);
+  // Small and quick from the first render on.
+  await page.goto(`${base}/?size=128&quality=draft`);
 });
 
 after(async () => {
@@ -116,15 +117,14 @@ let sceneId;
 let probeId;
 let uploadedEtag;
 
-test('the page comes up with the built-in scene and probe and every control labelled', async () => {
+test('the page comes up with every control labelled, and renders the built-in scene at the settings in its address', async () => {
   await page.waitForFunction(() => document.getElementById('probe-info').dataset.id === 'default', null, wait);
   const unlabelled = await page.evaluate(() => [...document.querySelectorAll('input, select, button')]
     .filter((el) => !(el.labels?.length || el.getAttribute('aria-label') || el.textContent.trim()))
     .map((el) => el.id || el.outerHTML));
   assert.deepEqual(unlabelled, []);
-  // Small and quick from here on.
-  await page.selectOption('#size', '128');
-  await page.selectOption('#quality', 'draft');
+  assert.equal(await page.locator('#quality').inputValue(), 'draft');
+  await renderOf('default', 'default', 'draft');
 });
 
 test('an uploaded scene and probe render, with the stage timings and the PEM cache', async () => {
