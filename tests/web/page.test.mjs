@@ -3,8 +3,8 @@
 // probe, see the render and its timings, change the preset, upload a corrupt probe, compare;
 // then screenshots at 1920 and 360 px wide, checked for being more than a blank page.
 //   node page.test.mjs PEMRENDER TOOLS_NODE_MODULES ASSETS_DIR OUT_DIR
-// Exit 77 (skipped) where ../shared or chromium is absent. PEM_PAGE_SHOT=FILE.png also
-// saves the README's screenshot (1280 px wide, the helmet under venice).
+// Exit 77 (skipped) where ../shared or chromium is absent. PEM_PAGE_SHOT=FILE.jpg (or .png)
+// also saves the README's screenshot (1280 px wide, the helmet under venice).
 import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
 import fs from 'node:fs';
@@ -204,16 +204,21 @@ test('screenshots at 1920 and 360 px wide are pictures, and 360 px needs no side
 });
 
 test('the README\'s screenshot', { skip: !process.env.PEM_PAGE_SHOT }, async () => {
-  await page.setViewportSize({ width: 1280, height: 1000 });
-  await page.setInputFiles('#scene-file', path.join(assets, 'scenes/DamagedHelmet/glTF-Binary/DamagedHelmet.glb'));
-  const helmet = await page.waitForFunction(() => {
-    const id = document.getElementById('scene-info').dataset.id;
-    return /^[0-9a-f]{32}$/.test(id) && document.getElementById('scene-info').textContent.includes('Helmet') && id;
+  const shot = await browser.newPage({ viewport: { width: 1280, height: 900 } });
+  shot.setDefaultTimeout(wait.timeout);
+  await shot.goto(`${base}/?size=384&quality=balanced`);
+  await shot.setInputFiles('#scene-file', path.join(assets, 'scenes/DamagedHelmet/glTF-Binary/DamagedHelmet.glb'));
+  await shot.setInputFiles('#probe-file', probe);
+  await shot.waitForFunction(() => {
+    const img = document.getElementById('render');
+    return img.dataset.probe?.length === 32 && img.dataset.scene?.length === 32 && img.naturalWidth === 384 &&
+      document.getElementById('scene-info').textContent.startsWith('DamagedHelmet');
   }, null, wait);
-  await page.selectOption('#size', '384');
-  await renderOf(await helmet.jsonValue(), probeId, 'balanced');
-  await page.click('#compare-button');
-  await page.waitForFunction(() => document.getElementById('compare-state').textContent.startsWith('A:'), null, wait);
-  await page.evaluate(() => { document.getElementById('problem').textContent = ''; });
-  await page.screenshot({ path: process.env.PEM_PAGE_SHOT, fullPage: false });
+  await shot.click('#compare-button');
+  await shot.waitForFunction(() => document.getElementById('compare-state').textContent.startsWith('A:'), null, wait);
+  await shot.locator('#compare-split').fill('50');
+  // JPEG: a photograph of a page full of renders is a quarter of the PNG's size.
+  const jpeg = /\.jpe?g$/i.test(process.env.PEM_PAGE_SHOT);
+  await shot.screenshot({ path: process.env.PEM_PAGE_SHOT, fullPage: true, ...(jpeg ? { type: 'jpeg', quality: 70 } : {}) });
+  await shot.close();
 });
