@@ -70,23 +70,29 @@ export function describe(problem, doing) {
   return `${doing} failed: ${says}.`;
 }
 
-let shownFor = null;  // what the problem on show was about
+// One line for each kind of work whose last try failed, so a failed render and a failed
+// partition picture do not hide each other.
+const shown = new Map();
 
-function showProblem(message, doing) {
-  document.getElementById('problem').textContent = message;
-  shownFor = doing;
+function showProblems() {
+  document.getElementById('problem').replaceChildren(...[...shown.values()].map((message) => {
+    const p = document.createElement('p');
+    p.textContent = message;
+    return p;
+  }));
 }
 
 // Runs `work`; a Problem it throws is shown as "`doing` failed: ...", and null returned.
-// Success clears a problem shown for the same kind of work (the render that works now).
+// Success clears the line of the same kind of work (the render that works now).
 export async function reporting(doing, work) {
   try {
     const result = await work();
-    if (shownFor === doing) showProblem('', null);
+    if (shown.delete(doing)) showProblems();
     return result;
   } catch (error) {
     if (!(error instanceof Problem)) throw error;
-    showProblem(describe(error, doing), doing);
+    shown.set(doing, describe(error, doing));
+    showProblems();
     return null;
   }
 }

@@ -160,14 +160,41 @@ test('another preset gives a new image', async () => {
   assert.match(await text('#render-facts'), /balanced, 128 × 128/);
 });
 
+test('the arrow keys and a drag orbit the camera, each with a new image', async () => {
+  let etag = await data('#render', 'etag');
+  await page.focus('#view');
+  await page.keyboard.press('ArrowLeft');
+  assert.match(await text('#view-angles'), /^Azimuth -?\d+°, elevation -?\d+°, zoom 1\.00×\.$/);
+  etag = await renderOf(sceneId, probeId, 'balanced', etag);
+  const box = await page.locator('#view').boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 + 60, box.y + box.height / 2 + 20, { steps: 4 });
+  await page.mouse.up();
+  await renderOf(sceneId, probeId, 'balanced', etag);
+});
+
+test('a render over a limit names the setting, and the next good render clears it', async () => {
+  await page.fill('#lights', '300');
+  await page.locator('#lights').dispatchEvent('change');
+  const line = page.locator('#problem p', { hasText: 'Rendering failed' });
+  await line.waitFor(wait);
+  assert.match(await line.textContent(), /over one of the service's limits — 300 lights .*256 \(the setting at fault: lights\)\.$/);
+  await page.fill('#lights', '');
+  await page.locator('#lights').dispatchEvent('change');
+  // The same request as before the refusal, so the same image; the render's line and the
+  // partition's go.
+  await page.waitForFunction(() => document.getElementById('problem').textContent === '', null, wait);
+  assert.match(await text('#render-state'), /^Rendered in \d+ ms/);
+});
+
 test('a corrupt probe shows the service\'s reason in words and keeps the probe before it', async () => {
   await page.setInputFiles('#probe-file', {
     name: 'broken.hdr', mimeType: 'image/vnd.radiance', buffer: Buffer.from('#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\nnot pixels'),
   });
-  await page.waitForFunction(() => document.getElementById('problem').textContent.includes('Uploading the probe'),
-    null, wait);
-  const problem = await text('#problem');
-  assert.match(problem, /^Uploading the probe failed: the file could not be used — probe: .+\.$/);
+  const line = page.locator('#problem p', { hasText: 'Uploading the probe' });
+  await line.waitFor(wait);
+  assert.match(await line.textContent(), /^Uploading the probe failed: the file could not be used — probe: .+\.$/);
   assert.equal(await data('#probe-info', 'id'), probeId);
 });
 
