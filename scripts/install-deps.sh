@@ -9,7 +9,7 @@ packages=(
   glslang-tools glslang-dev spirv-tools
   libglm-dev libtinygltf-dev libopenimageio-dev
   libcpp-httplib-dev nlohmann-json3-dev libgtest-dev libembree-dev libcli11-dev zlib1g-dev
-  python3-matplotlib prometheus nginx
+  python3-matplotlib prometheus nginx wrk
   # The page's browser tests (tests/web): playwright-core drives this chromium, headless;
   # the font gives its screenshots text without recommends.
   chromium fonts-dejavu-core
