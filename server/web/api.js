@@ -83,15 +83,22 @@ function showProblems() {
 }
 
 // Runs `work`; a Problem it throws is shown as "`doing` failed: ...", and null returned.
-// Success clears the line of the same kind of work (the render that works now).
+// Success clears the line of the same kind of work (the render that works now). A missing
+// or wrong token is one line for every kind, and opens the token field.
 export async function reporting(doing, work) {
   try {
     const result = await work();
-    if (shown.delete(doing)) showProblems();
+    const cleared = [shown.delete(doing), shown.delete('token')].some(Boolean);
+    if (cleared) showProblems();
     return result;
   } catch (error) {
     if (!(error instanceof Problem)) throw error;
-    shown.set(doing, describe(error, doing));
+    if (error.status === 401) {
+      shown.set('token', 'The service needs an access token: type it under “Access token” at the top of the page.');
+      document.getElementById('token-box').open = true;
+    } else {
+      shown.set(doing, describe(error, doing));
+    }
     showProblems();
     return null;
   }

@@ -67,8 +67,13 @@ function showView() {
 // first render: a link can open the page at the settings it names.
 function settingsFromAddress() {
   const params = new URLSearchParams(location.search);
-  for (const element of $('settings').elements)
-    if (element.name && params.has(element.name)) element.value = params.get(element.name);
+  for (const element of $('settings').elements) {
+    const value = params.get(element.name);
+    if (!element.name || value === null) continue;
+    // A choice the list lacks would leave it empty: such a value is passed over.
+    if (element.options && ![...element.options].some((o) => o.value === value)) continue;
+    element.value = value;
+  }
 }
 
 async function start() {

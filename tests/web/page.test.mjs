@@ -25,26 +25,37 @@ for (const [what, file] of [['../shared', scene], ['chromium', chromiumPath]]) {
 const { chromium } = createRequire(path.resolve(modules, 'index.js'))('playwright-core');
 
 const wait = { timeout: 90_000 };  // lavapipe builds PEM stacks on the CPU
-let server;
+const servers = [];
 let serverLog = '';
 let base;
 let browser;
 let page;
 const pageErrors = [];
 
-// `pemrender serve --listen 127.0.0.1:0` prints the port it bound.
-function startServer() {
+// `pemrender serve --listen 127.0.0.1:0 ARGS` prints the port it bound; its log goes to `log`.
+function startServer(args = [], log = (chunk) => { serverLog += chunk; }) {
+  const child = spawn(binary, ['serve', '--listen', '127.0.0.1:0', ...args], { stdio: ['ignore', 'pipe', 'pipe'] });
+  servers.push(child);
+  child.stderr.on('data', log);
   return new Promise((resolve, reject) => {
-    server = spawn(binary, ['serve', '--listen', '127.0.0.1:0'], { stdio: ['ignore', 'pipe', 'pipe'] });
-    server.stderr.on('data', (chunk) => { serverLog += chunk; });
     let out = '';
-    server.stdout.on('data', (chunk) => {
+    child.stdout.on('data', (chunk) => {
       out += chunk;
       const port = /127\.0\.0\.1:(\d+)/.exec(out);
       if (port) resolve(`http://127.0.0.1:${port[1]}`);
     });
-    server.on('exit', (code) => reject(new Error(`pemrender serve exited with ${code}: ${serverLog}`)));
+    child.on('exit', (code) => reject(new Error(`pemrender serve exited with ${code}: ${serverLog}`)));
   });
+}
+
+async function stopServers() {
+  for (const child of servers) {
+    if (child.exitCode !== null) continue;
+    child.removeAllListeners('exit');
+    const exited = new Promise((resolve) => child.on('exit', resolve));
+    child.kill('SIGTERM');
+    await exited;
+  }
 }
 
 before(async () => {
@@ -64,11 +75,7 @@ before(async () => {
 
 after(async () => {
   await browser?.close();
-  if (server && server.exitCode === null) {
-    server.removeAllListeners('exit');
-    server.kill('SIGTERM');
-    await new Promise((resolve) => server.on('exit', resolve));
-  }
+  await stopServers();
 });
 
 const text = (selector) => page.locator(selector).textContent();
@@ -228,6 +235,28 @@ test('screenshots at 1920 and 360 px wide are pictures, and 360 px needs no side
   assert.ok(await page.evaluate(() => document.documentElement.scrollWidth <= 360));
   assert.deepEqual(pageErrors, []);
   assert.doesNotMatch(serverLog, /vulkan_validation/);
+});
+
+test('under --token-file the page asks for the token, and works once it is typed in', async () => {
+  const tokens = path.join(outDir, 'page-tokens');
+  fs.writeFileSync(tokens, 'page-secret\n');
+  const guarded = await startServer(['--token-file', tokens], () => {});
+  const other = await browser.newPage();
+  other.setDefaultTimeout(wait.timeout);
+  try {
+    await other.goto(`${guarded}/?size=64&quality=draft`);  // 64 is not a choice: 256 stays
+    const line = other.locator('#problem p', { hasText: 'needs an access token' });
+    await line.waitFor(wait);
+    assert.equal(await other.locator('#problem p').count(), 1);
+    assert.ok(await other.locator('#token-box').evaluate((d) => d.open));
+    await other.fill('#token', 'page-secret');
+    await other.locator('#token').dispatchEvent('change');
+    await other.waitForFunction(() => document.getElementById('render').dataset.scene === 'default' &&
+      document.getElementById('render').naturalWidth === 256, null, wait);
+    await line.waitFor({ state: 'detached', ...wait });
+  } finally {
+    await other.close();
+  }
 });
 
 test('the README\'s screenshot', { skip: !process.env.PEM_PAGE_SHOT }, async () => {
