@@ -584,12 +584,16 @@ components:
         draining: {type: boolean, description: SIGTERM came; no new work is taken.}
         device:
           type: object
-          required: [name, type, driver, vulkan]
+          required: [name, type, driver, vulkan, unavailable, recreations]
           properties:
             name: {type: string}
             type: {type: string, enum: [discrete, integrated, virtual, cpu, other]}
             driver: {type: string}
             vulkan: {type: string, description: The device's Vulkan version.}
+            unavailable:
+              type: string
+              description: Why renders cannot use the device now (being recreated after a loss, or it could not be reopened); empty when they can.
+            recreations: {type: integer, minimum: 0, description: Times the device was reopened after a loss or a fence timeout.}
         queue:
           type: object
           required: [depth, capacity, running, workers]

@@ -16,7 +16,7 @@ std::string vulkan_version(uint32_t v) {
 // show without parsing the Prometheus text, with the uploads held and the request limits.
 json status_json(const ServiceState& state) {
   const Snapshot s = state.snapshot();
-  const gpu::DeviceInfo& device = state.gpu->info();
+  const gpu::DeviceInfo device = state.device->info();
   json caches = json::array();
   for (const NamedCacheStats& c : s.caches)
     caches.push_back({{"name", c.cache},
@@ -31,7 +31,9 @@ json status_json(const ServiceState& state) {
           {"draining", state.draining.load()},
           {"device",
            {{"name", device.name}, {"type", device.type}, {"driver", device.driver},
-            {"vulkan", vulkan_version(device.api_version)}}},
+            {"vulkan", vulkan_version(device.api_version)},
+            {"unavailable", state.device->unavailable()},
+            {"recreations", state.device->recreations()}}},
           {"queue",
            {{"depth", s.queue_depth},
             {"capacity", s.queue_capacity},

@@ -9,6 +9,8 @@ export async function refreshStatus() {
   fillList($('status-figures'), [
     ['device', `${s.device.name} (${s.device.type}, Vulkan ${s.device.vulkan})`],
     ['driver', s.device.driver || 'not reported'],
+    ['device state', s.device.unavailable ||
+      (s.device.recreations ? `ready, reopened ${s.device.recreations} times after a loss` : 'ready')],
     ['queue', `${s.queue.depth} waiting of ${s.queue.capacity}, ${s.queue.running} running on ${s.queue.workers} workers`],
     ['uploads', `${s.stored.probes} probes, ${s.stored.scenes} scenes`],
     ['memory', `${mebibytes(s.resident_bytes)} MiB resident`],

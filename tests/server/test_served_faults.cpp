@@ -92,6 +92,9 @@ void expect_recovery_from(const std::string& fault, const std::string& named) {
   EXPECT_EQ(next->get_header_value("X-PEM-Cache"), "hit");
   EXPECT_TRUE(metric_reads(served, "pemrender_device_recreations_total 1\n"));
   EXPECT_GT(served.wait_ready(Clock::now()), 0.0);
+  const auto status = nlohmann::json::parse(served.client().Get("/v1/status")->body);
+  EXPECT_EQ(status["device"]["recreations"], 1);
+  EXPECT_EQ(status["device"]["unavailable"], "");
   served.signal(SIGTERM);
   EXPECT_EQ(served.wait_exit(), 0);
   expect_clean_log(read_text(log), {"device_lost", "device_recreated"});

@@ -18,6 +18,8 @@ TEST_F(ServerStatus, StatusNamesTheDeviceTheQueueAndEveryCache) {
   const auto j = body_json(r);
   EXPECT_EQ(j["device"]["name"], gpu().info().name);
   EXPECT_EQ(j["device"]["type"], gpu().info().type);
+  EXPECT_EQ(j["device"]["unavailable"], "");
+  EXPECT_EQ(j["device"]["recreations"], 0);
   EXPECT_EQ(j["queue"], (nlohmann::json{{"depth", 0}, {"capacity", 5}, {"running", 0}, {"workers", 3}}));
   std::vector<std::string> caches;
   for (const auto& c : j["caches"]) caches.push_back(c["name"]);
