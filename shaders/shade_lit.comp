@@ -116,22 +116,81 @@ Blend blend_for(float glossiness) {
   return Blend(n - 1u, n - 1u, 0.0);
 }
 
-// A blend's two levels, read at one uv.
+// A blend's two levels, read at one uv; where the lower one is the mirror level and g < 1,
+// it is read through a cloud of taps around the axis instead (pem_mirror_cloud_sample of
+// renderer/pem/pem_stack.cpp): a Gaussian of per-axis deviation sqrt(min(v(g), (pi/H)^2)),
+// the lobe itself on the mirror's bilinear reconstruction, without the next level's tails.
+const uint kCloudTaps = 16u;  // kPemCloudTaps
+
 struct BlendTaps {
   LevelTaps lower, upper;
   float t;
+  bool cloud;
+  LevelTaps cloud_taps[kCloudTaps];
+  // The texels the cloud reads: columns x0 .. x0 + width - 1 (wrapping), rows y0 .. y1. A
+  // light whose footprint misses them adds nothing, which spares most lights the taps.
+  uint cloud_x0, cloud_width, cloud_y0, cloud_y1;
 };
 
-BlendTaps blend_taps(Blend b, vec2 uv) {
+BlendTaps lookup_taps(float glossiness, vec3 world_axis) {
+  Blend b = blend_for(glossiness);
   BlendTaps bt;
+  vec3 r = world_to_probe(world_axis, params.rotation);
+  vec2 uv = direction_to_uv(r);
   bt.lower = level_taps(b.lower, uv);
   bt.upper = b.t > 0.0 ? level_taps(b.upper, uv) : bt.lower;
   bt.t = b.t;
+  float g = clamp(glossiness, 0.0, 1.0);
+  float v = (1.0 - g) / (3.0 - 2.0 * g);
+  // level_variance of the mirror level is (pi/H)^2, the cloud's widest.
+  float sigma = sqrt(clamp(v, 0.0, level_variance[b.lower]));
+  bt.cloud = g < 1.0 && pem_table[b.lower].pole_blend == 0u && sigma > 0.0;
+  if (!bt.cloud) return bt;
+  // Any frame around r: the taps are isotropic up to the spiral's turn.
+  vec3 helper = abs(r.y) < 0.9 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
+  vec3 e1 = normalize(cross(helper, r)), e2 = cross(r, e1);
+  for (uint i = 0u; i < kCloudTaps; ++i) {
+    // pem_cloud_tap: golden-angle spiral, radii at the Rayleigh quantiles.
+    float radius = sqrt(-2.0 * log(1.0 - (float(i) + 0.5) / float(kCloudTaps)));
+    float a = float(i) * 2.39996323;
+    vec2 t = radius * sigma * vec2(cos(a), sin(a));
+    bt.cloud_taps[i] = level_taps(b.lower, direction_to_uv(normalize(r + e1 * t.x + e2 * t.y)));
+  }
+  // Columns as signed offsets from the centre's, so the box survives the seam.
+  int w = int(pem_table[b.lower].width), cx = int(bt.lower.b.x.x);
+  int lo = 0, hi = 0;
+  uint y0 = bt.lower.b.y.x, y1 = bt.lower.b.y.y;
+  for (uint i = 0u; i < kCloudTaps; ++i) {
+    Bilinear t = bt.cloud_taps[i].b;
+    for (uint k = 0u; k < 2u; ++k) {
+      int d = (int(t.x[k]) - cx + w + w / 2) % w - w / 2;
+      lo = min(lo, d);
+      hi = max(hi, d);
+    }
+    y0 = min(y0, t.y.x);
+    y1 = max(y1, t.y.y);
+  }
+  bt.cloud_x0 = uint((cx + lo + w) % w);
+  bt.cloud_width = uint(hi - lo + 1);
+  bt.cloud_y0 = y0;
+  bt.cloud_y1 = y1;
   return bt;
 }
 
 vec3 blended_sample(uint light, BlendTaps b) {
-  vec3 a = pem_sample(light, b.lower);
+  vec3 a = vec3(0.0);
+  if (b.cloud) {
+    PemLevelEntry level = pem_table[light * params.built_levels + b.lower.level_index];
+    uint start = (b.cloud_x0 - level.footprint_x0) & (level.width - 1u);
+    bool rows = b.cloud_y1 >= level.footprint_y0 && b.cloud_y0 < level.footprint_y0 + level.footprint_height;
+    bool columns = start < level.footprint_width || start + b.cloud_width > level.width;
+    if (rows && columns) {
+      for (uint i = 0u; i < kCloudTaps; ++i) a += pem_sample(light, b.cloud_taps[i]);
+      a /= float(kCloudTaps);
+    }
+  } else {
+    a = pem_sample(light, b.lower);
+  }
   return b.t > 0.0 ? mix(a, pem_sample(light, b.upper), b.t) : a;
 }
 
@@ -225,7 +284,15 @@ float light_visibility(uint light, uint pixel, vec3 p, vec3 n, vec3 shading) {
   return visibility(light, p, n, shading);
 }
 
-vec2 lookup_uv(vec3 world_dir) { return direction_to_uv(world_to_probe(world_dir, params.rotation)); }
+// The part of a specular lobe (axis r', per-axis variance v(g)) above the triangle's plane:
+// rays below it enter the surface, which no shadow map sees (the receiver's own plane is
+// excluded from its depth test) and the region's VIS averages away. Φ(θ / σ) for a Gaussian
+// lobe whose axis is θ above the plane, in the logistic form of Φ (within 0.01).
+float lobe_above_surface(vec3 face_normal, vec3 axis, float variance) {
+  float sigma = max(sqrt(variance), 1e-4);
+  float elevation = asin(clamp(dot(face_normal, axis), -1.0, 1.0));
+  return 1.0 / (1.0 + exp(-1.702 * elevation / sigma));
+}
 
 void main() {
   uvec2 pixel = gl_GlobalInvocationID.xy;
@@ -256,13 +323,18 @@ void main() {
     }
     vec3 sum = vec3(0.0);
     if (first < end) {
-      BlendTaps b = blend_taps(blend_for(g), lookup_uv(normalize(n * (1.0 - g) + r * g)));
+      vec3 axis = normalize(n * (1.0 - g) + r * g);
+      BlendTaps b = lookup_taps(g, axis);
+      // The Lambert term's cosine lobe is the region's own VIS; a glossy one loses its part
+      // below the triangle.
+      float above = g > 0.0 ? lobe_above_surface(face_normal, axis, (1.0 - g) / (3.0 - 2.0 * g)) : 1.0;
       for (uint light = first; light < end; ++light) {
         vec3 pem_term = blended_sample(light, b);
         // A region that adds nothing here needs no visibility.
         if (all(equal(pem_term, vec3(0.0)))) continue;
         sum += light_visibility(light, i, p.xyz, face_normal, n) * pem_term;
       }
+      sum *= above;
     }
     frame[i] = adding ? frame[i] + vec4(base * sum, 0.0) : vec4(base * sum, 1.0);
     return;
@@ -279,10 +351,11 @@ void main() {
   vec3 specular_weight = max(mix(vec3(kDielectricF0), base, metallic) * ab.x + ab.y, vec3(0.0));
   float g = glossiness_from_roughness(roughness);
   bool diffuse_on = any(greaterThan(diffuse_weight, vec3(0.0)));
+  vec3 axis = normalize(n * (1.0 - g) + r * g);
   vec3 diffuse = vec3(0.0), glossy = vec3(0.0);
   if (first < end) {
-    BlendTaps lambert = blend_taps(blend_for(0.0), lookup_uv(n));
-    BlendTaps specular = blend_taps(blend_for(g), lookup_uv(normalize(n * (1.0 - g) + r * g)));
+    BlendTaps lambert = lookup_taps(0.0, n);
+    BlendTaps specular = lookup_taps(g, axis);
     for (uint light = first; light < end; ++light) {
       vec3 d = diffuse_on ? blended_sample(light, lambert) : vec3(0.0);
       vec3 s_term = blended_sample(light, specular);
@@ -293,6 +366,7 @@ void main() {
       glossy += vis * s_term;
     }
   }
-  vec3 lit = diffuse_weight * diffuse + specular_weight * glossy;
+  float above = lobe_above_surface(face_normal, axis, (1.0 - g) / (3.0 - 2.0 * g));
+  vec3 lit = diffuse_weight * diffuse + specular_weight * above * glossy;
   frame[i] = adding ? frame[i] + vec4(lit, 0.0) : vec4(lit + emission[i].rgb, 1.0);
 }

@@ -11,6 +11,7 @@
 #include "gpu_test.hpp"
 #include "test_scenes.hpp"
 #include "lighting/probe_lighting.hpp"
+#include "pem/pem_stack.hpp"
 #include "shading/material_model.hpp"
 
 namespace {
@@ -112,10 +113,12 @@ pem::Scene facing_square(const pem::Material& material) {
 
 struct Shaded {
   pem::Image frame, normal;
+  pem::CameraBasis camera;
 };
 
 // The whole path with the metallic-roughness inputs: G-buffer, lights, shadow maps, shading.
-Shaded shade_model(pem::gpu::Context& ctx, const pem::Scene& scene, const pem::Image& probe) {
+Shaded shade_model(pem::gpu::Context& ctx, const pem::Scene& scene, const pem::Image& probe,
+                   uint32_t base_width = 64) {
   auto mesh = pem::upload_mesh(ctx, scene);
   auto pass = pem::GBufferPass::create(ctx);
   auto basis = pem::make_camera_basis({{0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 30}, 32, 32);
@@ -123,7 +126,7 @@ Shaded shade_model(pem::gpu::Context& ctx, const pem::Scene& scene, const pem::I
   EXPECT_TRUE(gbuffer.ok());
   pem::ProbeLightingParams params;
   params.lights = 8;
-  params.pem.base_width = 64;
+  params.pem.base_width = base_width;
   params.pem.min_glossiness = 0.0;
   params.pem.max_glossiness = 1.0;
   auto lighting = pem::build_probe_lighting(ctx, probe, params);
@@ -137,7 +140,7 @@ Shaded shade_model(pem::gpu::Context& ctx, const pem::Scene& scene, const pem::I
   shading.background = pem::Background::Transparent;
   auto frame = pem::shade_lit(ctx, *gbuffer, *basis, probe, *lighting, *maps, shading);
   EXPECT_TRUE(frame.ok()) << frame.error().message;
-  return {*frame, *pem::download_target(gbuffer->targets.colors[1])};
+  return {*frame, *pem::download_target(gbuffer->targets.colors[1]), *basis};
 }
 
 // Under a constant probe every term's lookups sum to the probe's radiance over the
@@ -204,6 +207,40 @@ TEST_F(GpuTest, OpaqueMaterialIgnoresTextureAlpha) {
   scene.textures = {pem::testing::half_transparent_texture()};
   const auto shaded = shade_model(gpu(), scene, probe);
   EXPECT_EQ(shaded.frame.at(24, 16)[3], 1.0f);
+}
+
+// A smooth metal square (roughness 0.106: s = 2700, between the mirror level and level 1 at
+// base 256) reflecting one very bright texel: each pixel is its specular weight times the
+// lobe integral. Blending level 1 into such lookups put its wide tails on the pixels around
+// the reflection (2.0x the integral on a studio light, docs/pem.md "Near-mirror lookups").
+TEST_F(GpuTest, NearMirrorMetalReflectingABrightTexelMatchesTheLobeIntegral) {
+  auto probe = pem::Image::make(256, 128, 3, 0.1f);
+  for (int c = 0; c < 3; ++c) probe.at(192, 63)[c] = 3000.0f;  // just above +Z, toward the camera
+  pem::Material m;
+  m.metallic_factor = 1.0f;
+  m.roughness_factor = 0.106f;
+  const auto shaded = shade_model(gpu(), facing_square(m), probe, 256);
+  const auto g = pem::glossiness_from_roughness(0.106);
+  const pem::TexelRect all{0, 0, 256, 128};
+  double squared = 0.0, sum = 0.0;
+  int n = 0;
+  for (uint32_t y = 0; y < 32; ++y)
+    for (uint32_t x = 0; x < 32; ++x) {
+      const float* nn = shaded.normal.at(x, y);
+      const pem::Direction normal = glm::normalize(glm::dvec3(nn[0], nn[1], nn[2]));
+      const pem::Direction d = pem::camera_ray(shaded.camera, x, y);
+      const pem::Direction r = d - 2.0 * glm::dot(d, normal) * normal;
+      const pem::Direction axis = glm::normalize(normal * (1.0 - g.value) + r * g.value);
+      const auto t = pem::metallic_roughness_terms({1, 1, 1}, 1.0, 0.106, -glm::dot(d, normal));
+      const double expected = t.specular.x * pem::exact_lobe_integral(probe, all, axis, g).x;
+      const double got = shaded.frame.at(x, y)[0];
+      squared += (got - expected) * (got - expected);
+      sum += expected;
+      ++n;
+    }
+  const double rel = std::sqrt(squared / n) / (sum / n);
+  std::printf("near-mirror metal beside a bright texel: relative RMS error %.3f\n", rel);
+  EXPECT_LT(rel, 0.15);
 }
 
 TEST_F(GpuTest, NormalMapTiltsTheShadingNormalInTangentSpace) {

@@ -183,7 +183,8 @@ TEST(PemLevels, BlendWeightIsTheL2OptimalMixOfTwoGaussiansForAPointSource) {
   EXPECT_EQ(pem::pem_exponent(Glossiness{1.0}), std::numeric_limits<double>::infinity());
   EXPECT_NEAR(pem::pem_exponent(Glossiness{0.5}), 2.0, 1e-15);
   EXPECT_NEAR(pem::pem_blend_variance(0.5, 64), 0.25, 1e-15);
-  EXPECT_NEAR(pem::pem_blend_variance(1.0, 64), std::pow(kPi / 64, 2) / 4, 1e-15);
+  // The mirror level stands for its widest cloud of taps, one texel per axis.
+  EXPECT_NEAR(pem::pem_blend_variance(1.0, 64), std::pow(kPi / 64, 2), 1e-15);
 }
 
 TEST(PemLevels, NeededLevelsAreTheRangeAndOneNeighbourOnEachSide) {
@@ -202,6 +203,37 @@ TEST(PemLevels, NeededLevelsAreTheRangeAndOneNeighbourOnEachSide) {
 }
 
 // ---- The reference lobe integral ---------------------------------------------------------
+
+// A near-mirror lobe (s = 1600 ... 2700 at base 256, between the mirror level and level 1 at
+// s = 300) a few texels from a small, very bright light: blending in level 1 put its wide
+// tails on the source (2.0x the lobe integral on a studio probe's light, docs/pem.md); the
+// mirror level's cloud of taps reads the lobe itself.
+TEST(PemLookup, NearMirrorLobeBesideABrightTexelMatchesTheLobeIntegral) {
+  Image probe = Image::make(256, 128, 3, 0.1f);
+  for (int c = 0; c < 3; ++c) probe.at(58, 33)[c] = 3000.0f;
+  const PemSet set = pem::build_pem_set_cpu(probe, whole(probe), params(PemFilter::Fast, 256));
+  const TexelRect all{0, 0, 256, 128};
+  const double texel = 2.0 * kPi / 256.0;
+  for (double s : {1600.0, 2700.0}) {
+    const double g = 1.0 - 1.0 / s;
+    double squared = 0.0, sum = 0.0;
+    int n = 0;
+    // Along the row through the source and across it, from its centre to 3 texels away.
+    for (double du : {0.0, 0.5, 1.0, 1.5, 2.0, 3.0})
+      for (double dv : {0.0, 1.0}) {
+        const glm::dvec2 uv((58.5 + du) / 256.0, (33.5 + dv * du * 0.5) / 128.0);
+        const Direction r = pem::uv_to_direction(uv);
+        const double v = pem::pem_lookup(set.stacks[0], r, Glossiness{g}).x;
+        const double x = pem::exact_lobe_integral(probe, all, r, Glossiness{g}).x;
+        squared += (v - x) * (v - x);
+        sum += x;
+        ++n;
+      }
+    const double rel = std::sqrt(squared / n) / (sum / n);
+    std::printf("s = %.0f: lookups beside a bright texel, relative RMS error %.3f\n", s, rel);
+    EXPECT_LT(rel, 0.15) << "s = " << s << " (texel " << texel << " rad)";
+  }
+}
 
 TEST(PemLobeIntegral, IsFiniteForEveryGlossinessAndTendsToTheMirror) {
   const Image probe = random_probe(64, 3);

@@ -95,9 +95,19 @@ double pem_exponent(Glossiness g) {
 }
 
 double pem_blend_variance(double glossiness, uint32_t height) {
-  if (glossiness >= 1.0) return std::pow(kPi / height, 2) / 4.0;
+  if (glossiness >= 1.0) return std::pow(kPi / height, 2);
   const double g = std::max(0.0, glossiness);
   return (1.0 - g) / (3.0 - 2.0 * g);
+}
+
+glm::dvec2 pem_cloud_tap(uint32_t i) {
+  const double r = std::sqrt(-2.0 * std::log(1.0 - (i + 0.5) / kPemCloudTaps));
+  const double a = i * 2.39996323;
+  return r * glm::dvec2(std::cos(a), std::sin(a));
+}
+
+double pem_mirror_cloud_sigma(double lookup_variance, uint32_t mirror_height) {
+  return std::sqrt(std::clamp(lookup_variance, 0.0, std::pow(kPi / mirror_height, 2)));
 }
 
 PemBlend pem_blend(std::span<const double> level_variance, Glossiness g) {

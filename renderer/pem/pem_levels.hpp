@@ -21,6 +21,8 @@
 #include <span>
 #include <vector>
 
+#include <glm/vec2.hpp>
+
 #include "core/expected.hpp"
 #include "core/units.hpp"
 #include "probe/summed_area_table.hpp"
@@ -95,7 +97,8 @@ struct PemBlend {
 };
 // Levels are blended as if each were a Gaussian blur of variance v (pem_blend_variance):
 // v = 1/(s + 2) = (1 - g)/(3 - 2g) (the variance of the cos^s lobe, E[1 - cos] = 1/(s+2)),
-// except the mirror level, whose texels blur by their box and the bilinear tent, v = (pi/H)^2/4.
+// except the mirror level, which stands for its widest cloud of taps (pem_mirror_cloud_sigma):
+// one texel per axis, v = (pi/H)^2.
 // The lookup's own v(g) falls between two levels' va < vb, and t is the weight that makes
 // (1 - t) G_va + t G_vb nearest to G_v in L2 for a point source:
 //   t = (A(va,va) - A(va,vb) - A(va,v) + A(vb,v)) / (A(va,va) + A(vb,vb) - 2 A(va,vb)), A(x,y) = 1/(x+y).
@@ -103,6 +106,19 @@ struct PemBlend {
 // (relative RMS error 12-34 % against the lobe integral on the synthetic sky, vs 8 % here;
 // docs/pem.md); on smooth probes these weights cost ~1 % more than linear in 1/(s+2).
 double pem_blend_variance(double glossiness, uint32_t height);
+// Lookups with g < 1 whose lower level is the mirror read it through a cloud of
+// kPemCloudTaps bilinear taps around r', a Gaussian of per-axis deviation
+// sqrt(min(v(g), (pi/H)^2)): the cos^s lobe itself on the mirror level's bilinear
+// reconstruction, up to one texel. Mixing in the next level instead (s = 300 at base 256)
+// put its wide tails on sources a few texels away: a 3200-radiance studio light read at
+// s = 2700 came out 2.0x the lobe integral (docs/pem.md, "Near-mirror lookups").
+inline constexpr uint32_t kPemCloudTaps = 16;
+// Tap i of a unit Gaussian (golden-angle spiral, radii at the Rayleigh quantiles).
+glm::dvec2 pem_cloud_tap(uint32_t i);
+// The cloud's per-axis deviation (radians) for a lookup variance v on a mirror level of
+// height H; 0 at g = 1, so the cloud tends to the plain bilinear mirror lookup.
+double pem_mirror_cloud_sigma(double lookup_variance, uint32_t mirror_height);
+
 // `level_variance`: increasing v of the levels to blend between (at least one); g whose v is
 // outside their range uses the nearest end.
 PemBlend pem_blend(std::span<const double> level_variance, Glossiness g);

@@ -372,6 +372,19 @@ glm::dvec3 pem_level_sample(const PemLevel& level, const Direction& r) {
   return (1.0 - t) * v + t * mean / double(level.width);
 }
 
+glm::dvec3 pem_mirror_cloud_sample(const PemLevel& level, const Direction& r, double sigma) {
+  if (!(sigma > 0.0)) return pem_level_sample(level, r);
+  // Any frame around r: the taps are isotropic up to the spiral's turn.
+  const glm::dvec3 helper = std::abs(r.y) < 0.9 ? glm::dvec3(0.0, 1.0, 0.0) : glm::dvec3(1.0, 0.0, 0.0);
+  const glm::dvec3 e1 = glm::normalize(glm::cross(helper, r)), e2 = glm::cross(r, e1);
+  glm::dvec3 sum(0.0);
+  for (uint32_t i = 0; i < kPemCloudTaps; ++i) {
+    const glm::dvec2 t = pem_cloud_tap(i) * sigma;
+    sum += pem_level_sample(level, glm::normalize(r + e1 * t.x + e2 * t.y));
+  }
+  return sum / double(kPemCloudTaps);
+}
+
 glm::dvec3 pem_lookup(const PemStack& stack, const Direction& r, Glossiness g) {
   std::vector<double> variance;
   std::vector<uint32_t> index;
@@ -382,7 +395,11 @@ glm::dvec3 pem_lookup(const PemStack& stack, const Direction& r, Glossiness g) {
     }
   if (variance.empty()) return glm::dvec3(0.0);
   const PemBlend blend = pem_blend(variance, g);
-  const glm::dvec3 lower = pem_level_sample(stack.levels[index[blend.lower]], r);
+  const PemLevel& low = stack.levels[index[blend.lower]];
+  const double gv = std::clamp(g.value, 0.0, 1.0);
+  const glm::dvec3 lower = low.glossiness >= 1.0 && gv < 1.0
+                               ? pem_mirror_cloud_sample(low, r, pem_mirror_cloud_sigma((1.0 - gv) / (3.0 - 2.0 * gv), low.height))
+                               : pem_level_sample(low, r);
   if (blend.t == 0.0) return lower;
   return (1.0 - blend.t) * lower + blend.t * pem_level_sample(stack.levels[index[blend.upper]], r);
 }

@@ -76,8 +76,12 @@ std::vector<PemLevel> pem_exact_levels_cpu(const Image& probe, const std::vector
 // sample_bilinear), except that between a polar row's centres and the pole it blends
 // linearly toward the row's mean, so the pole has one value; 0 where the level was not built.
 glm::dvec3 pem_level_sample(const PemLevel& level, const Direction& r);
+// The mean of the mirror level's bilinear samples at the kPemCloudTaps taps (pem_cloud_tap)
+// of deviation sigma (radians) around r; the plain sample at sigma = 0.
+glm::dvec3 pem_mirror_cloud_sample(const PemLevel& level, const Direction& r, double sigma);
 // The stack's radiance for lookup direction r (unit, probe space) at glossiness g: bilinear
-// within the two built levels around g, blended with pem_blend's weight.
+// within the two built levels around g, blended with pem_blend's weight; a mirror level
+// below g < 1 is read through its cloud (pem_mirror_cloud_sigma).
 glm::dvec3 pem_lookup(const PemStack& stack, const Direction& r, Glossiness g);
 
 // Sum over the level's texels of radiance x texel solid angle (spec/conventions.md).
