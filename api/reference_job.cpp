@@ -24,6 +24,7 @@ ReferenceShading reference_shading(const RenderRequest& r, const MaterialShading
   ReferenceShading s;
   s.material = reference_material(material.rule);
   if (material.rule == MaterialRule::Uniform) s.glossiness = material.glossiness;
+  s.model = r.reference_model == ReferenceModel::Pem ? pem::ReferenceModel::Pem : pem::ReferenceModel::Gltf;
   s.background = r.background;
   s.background_colour = r.background_colour;
   return s;

@@ -127,7 +127,7 @@ Expected<OutputOptions> parse_output(const json& j) {
 Expected<RenderRequest> parse_render_request(const json& j, const RequestLimits& limits) {
   PEM_CHECK(check_fields(j, "", {"scene", "probe", "probe_rotation_deg", "camera", "width", "height", "quality",
                                  "lights", "light_split", "shadow_map_size", "pem_width", "pem_filter", "samples",
-                                 "visibility", "visibility_samples", "material_override", "glossiness", "background",
+                                 "reference_model", "visibility", "visibility_samples", "material_override", "glossiness", "background",
                                  "output"}));
   RenderRequest r;
   if (j.contains("scene")) {
@@ -191,6 +191,11 @@ Expected<RenderRequest> parse_render_request(const json& j, const RequestLimits&
   if (j.contains("samples")) {
     PEM_TRY(n, positive_integer(j["samples"], ".samples", 1u << 20));
     r.samples = n;
+  }
+  if (j.contains("reference_model")) {
+    PEM_TRY(m, choice<ReferenceModel>(j["reference_model"], ".reference_model",
+                                      {{"gltf", ReferenceModel::Gltf}, {"pem", ReferenceModel::Pem}}));
+    r.reference_model = m;
   }
   if (j.contains("visibility")) {
     PEM_TRY(v, choice<VisibilitySource>(j["visibility"], ".visibility",

@@ -25,6 +25,10 @@ enum class MaterialOverride { None, Lambert, Mirror };
 // region (reference/region_visibility.hpp), which isolates the shadow maps' share of the
 // error (docs/quality.md, "Error decomposition"). The tracer quality ignores it.
 enum class VisibilitySource { ShadowMaps, RayTraced };
+// What "quality": "reference" integrates for materials without an override: the glTF 2.0
+// specification's BRDF ("gltf"), or the PEM renderer's own lobes ("pem"), which leaves only
+// the PEM method's error in a comparison (docs/materials.md).
+enum class ReferenceModel { Gltf, Pem };
 
 struct OutputOptions {
   ImageFormat format = ImageFormat::Png;
@@ -49,6 +53,7 @@ struct RenderRequest {
   std::optional<uint32_t> pem_width;
   std::optional<PemFilter> pem_filter;
   std::optional<uint32_t> samples;  // reference quality only
+  ReferenceModel reference_model = ReferenceModel::Gltf;  // reference quality only
   // "visibility": "shadow_maps" | "ray_traced"; "visibility_samples": rays per light and
   // pixel for "ray_traced", 1..4096.
   VisibilitySource visibility = VisibilitySource::ShadowMaps;

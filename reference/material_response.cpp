@@ -45,6 +45,8 @@ SurfaceResponse surface_response(const Scene& scene, const SurfacePoint& point, 
   const double metallic = std::clamp(double(m.metallic_factor * mr.b), 0.0, 1.0);
   const double roughness = std::clamp(double(m.roughness_factor * mr.g), 0.0, 1.0);
   const MaterialTerms terms = metallic_roughness_terms(albedo, metallic, roughness, glm::dot(n, -view));
+  r.has_gltf = true;
+  r.gltf = GltfSurface{albedo, metallic, roughness, n};
   add_lobe(r, terms.diffuse, n, view, 0.0);
   add_lobe(r, terms.specular, n, view, terms.glossiness.value);
   r.emitted = glm::dvec3(m.emissive_factor) *

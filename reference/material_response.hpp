@@ -9,6 +9,7 @@
 #include "core/units.hpp"
 #include "scene/scene.hpp"
 #include "reference_tracer.hpp"
+#include "gltf_brdf.hpp"
 #include "surface.hpp"
 
 namespace pem::reference {
@@ -22,8 +23,12 @@ struct WeightedLobe {
 
 struct SurfaceResponse {
   glm::dvec3 emitted{0.0};  // emission, or an unlit material's base colour
+  // The renderer's own model: weighted cos^s lobes (ReferenceModel::Pem, and the overrides).
   std::array<WeightedLobe, 2> lobes;
   size_t lobe_count = 0;
+  // A lit metallic-roughness material's inputs to the glTF BRDF (ReferenceModel::Gltf).
+  bool has_gltf = false;
+  GltfSurface gltf;
 };
 
 // `view`: the unit direction of the ray that hit `point`; `decode` applies to the sRGB

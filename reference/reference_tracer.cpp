@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "brdf_estimator.hpp"
 #include "embree_scene.hpp"
 #include "env_sampler.hpp"
 #include "lobe_estimator.hpp"
@@ -46,8 +47,10 @@ glm::dvec3 background(const Job& job, const Direction& d) {
 
 // One half's estimate of a covered pixel: what the surface emits plus its weighted terms.
 glm::dvec3 estimate(const Job& job, const reference::SurfacePoint& point, const reference::SurfaceResponse& response,
-                    reference::Pcg32& rng) {
+                    const Direction& ray, reference::Pcg32& rng) {
   glm::dvec3 value = response.emitted;
+  if (response.has_gltf && job.shading->model == ReferenceModel::Gltf)
+    return value + reference::brdf_integral(job.lighting, point, response.gltf, -ray, job.half_samples, rng);
   for (size_t i = 0; i < response.lobe_count; ++i) {
     const reference::WeightedLobe& lobe = response.lobes[i];
     if (!(lobe.weight.x > 0.0 || lobe.weight.y > 0.0 || lobe.weight.z > 0.0)) continue;
@@ -72,8 +75,8 @@ void render_row(const Job& job, uint32_t y, Image& frame, RowNoise& noise) {
     const auto response = reference::surface_response(*job.scene, point, d, *job.shading, job.srgb_decode);
     const uint64_t pixel = uint64_t(y) * camera.width + x;
     reference::Pcg32 rng_a(job.seed, pixel, 0), rng_b(job.seed, pixel, 1);
-    const glm::dvec3 a = estimate(job, point, response, rng_a);
-    const glm::dvec3 b = estimate(job, point, response, rng_b);
+    const glm::dvec3 a = estimate(job, point, response, d, rng_a);
+    const glm::dvec3 b = estimate(job, point, response, d, rng_b);
     for (int c = 0; c < 3; ++c) {
       out[c] = float(0.5 * (a[c] + b[c]));
       noise.squared_difference += (a[c] - b[c]) * (a[c] - b[c]);

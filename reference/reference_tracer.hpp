@@ -24,8 +24,14 @@ enum class ReferenceMaterial {
   Uniform,            // the request's "glossiness": albedo × the lobe at that g, opaque, no Fresnel
 };
 
+// What a metallic-roughness material integrates: the glTF 2.0 specification's BRDF
+// (reference/gltf_brdf.hpp), or the PEM renderer's own lobes (cos^s lobes with split-sum
+// weights, docs/materials.md), which isolates the PEM method's error from its material model's.
+enum class ReferenceModel { Gltf, Pem };
+
 struct ReferenceShading {
   ReferenceMaterial material = ReferenceMaterial::MetallicRoughness;
+  ReferenceModel model = ReferenceModel::Gltf;  // MetallicRoughness only
   Glossiness glossiness{0.0};  // ReferenceMaterial::Uniform only, in [0, 1]
   Background background = Background::Probe;
   std::array<float, 3> background_colour{0, 0, 0};

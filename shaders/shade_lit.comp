@@ -325,16 +325,12 @@ void main() {
     if (first < end) {
       vec3 axis = normalize(n * (1.0 - g) + r * g);
       BlendTaps b = lookup_taps(g, axis);
-      // The Lambert term's cosine lobe is the region's own VIS; a glossy one loses its part
-      // below the triangle.
-      float above = g > 0.0 ? lobe_above_surface(face_normal, axis, (1.0 - g) / (3.0 - 2.0 * g)) : 1.0;
       for (uint light = first; light < end; ++light) {
         vec3 pem_term = blended_sample(light, b);
         // A region that adds nothing here needs no visibility.
         if (all(equal(pem_term, vec3(0.0)))) continue;
         sum += light_visibility(light, i, p.xyz, face_normal, n) * pem_term;
       }
-      sum *= above;
     }
     frame[i] = adding ? frame[i] + vec4(base * sum, 0.0) : vec4(base * sum, 1.0);
     return;
