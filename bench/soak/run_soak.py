@@ -16,7 +16,6 @@ import json
 import math
 import os
 import shutil
-import socket
 import subprocess
 import sys
 import tempfile
@@ -92,16 +91,19 @@ def probe_once(port, kind, method, path, content_type, body):
         c.close()
 
 
-def load_generator():
-    spec = importlib.util.spec_from_file_location(
-        "generate", os.path.join(HERE, "..", "..", "tests", "bad-input", "generate.py"))
+def load_bad_input(name):
+    """A module of tests/bad-input: the generator's valid files, the corpus runner's helpers."""
+    spec = importlib.util.spec_from_file_location(name, os.path.join(HERE, "..", "..", "tests", "bad-input", name + ".py"))
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
 
 
+RUNNER = load_bad_input("run_bad_inputs")
+
+
 def write_uploads(folder):
-    g = load_generator()
+    g = load_bad_input("generate")
     probe = g.hdr_rle(64, 32)
     scene = g.glb(g.glb_document())
     files = {
@@ -110,34 +112,14 @@ def write_uploads(folder):
         "scene.glb": scene,
         "scene-bad.glb": scene[:20] + b"\xff" * 16 + scene[36:],
     }
-    boundary = "pem-soak-boundary"
-    body = b""
-    for name, filename, data in (("scene", "scene.glb", scene), ("probe", "probe.hdr", probe),
-                                 ("request", "", b'{"width": 48, "height": 48, "quality": "draft"}')):
-        body += b"--%s\r\nContent-Disposition: form-data; name=\"%s\"" % (boundary.encode(), name.encode())
-        if filename:
-            body += b"; filename=\"%s\"" % filename.encode()
-        body += b"\r\n\r\n" + data + b"\r\n"
-    files["render.multipart"] = body + b"--%s--\r\n" % boundary.encode()
-    files["render.multipart.type"] = ("multipart/form-data; boundary=" + boundary).encode()
+    body, content_type = RUNNER.multipart([("scene", "scene.glb", scene), ("probe", "probe.hdr", probe),
+                                           ("request", "request.json", b'{"width": 48, "height": 48, "quality": "draft"}')])
+    files["render.multipart"] = body
+    files["render.multipart.type"] = content_type.encode()
     for name, data in files.items():
         with open(os.path.join(folder, name), "wb") as f:
             f.write(data)
     return files
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def rss_mib(pid):
-    with open("/proc/%d/status" % pid) as f:
-        for line in f:
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1]) / 1024.0
-    return 0.0
 
 
 def get(port, path):
@@ -160,7 +142,7 @@ def main():
 
     work = tempfile.mkdtemp(prefix="pem-soak-")
     uploads = write_uploads(work)
-    port = free_port()
+    port = RUNNER.free_port()
     env = dict(os.environ, ASAN_OPTIONS="detect_leaks=0")
     server = subprocess.Popen(
         [args.pemrender, "serve", "--listen", "127.0.0.1:%d" % port, "--cache-dir", os.path.join(work, "cache"),
@@ -191,7 +173,7 @@ def main():
             while not stop.wait(1.0):
                 if server.poll() is not None:
                     return
-                samples.append((time.monotonic() - start, rss_mib(server.pid)))
+                samples.append((time.monotonic() - start, RUNNER.rss_mib(server.pid)))
 
         probed = {}
 
