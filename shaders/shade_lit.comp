@@ -126,42 +126,48 @@ struct BlendTaps {
   LevelTaps lower, upper;
   float t;
   bool cloud;
-  LevelTaps cloud_taps[kCloudTaps];
+  // The cloud's axis (probe space), frame and per-axis deviation. Its taps are found again
+  // for each light that needs them: kept per pixel they would hold 16 LevelTaps in private
+  // memory for every pixel, which costs far more than the lights that read them.
+  vec3 r, e1, e2;
+  float sigma;
   // The texels the cloud reads: columns x0 .. x0 + width - 1 (wrapping), rows y0 .. y1. A
   // light whose footprint misses them adds nothing, which spares most lights the taps.
   uint cloud_x0, cloud_width, cloud_y0, cloud_y1;
 };
 
+// pem_cloud_tap: golden-angle spiral, radii at the Rayleigh quantiles.
+LevelTaps cloud_tap(BlendTaps bt, uint i) {
+  float radius = sqrt(-2.0 * log(1.0 - (float(i) + 0.5) / float(kCloudTaps)));
+  float a = float(i) * 2.39996323;
+  vec2 t = radius * bt.sigma * vec2(cos(a), sin(a));
+  return level_taps(bt.lower.level_index, direction_to_uv(normalize(bt.r + bt.e1 * t.x + bt.e2 * t.y)));
+}
+
 BlendTaps lookup_taps(float glossiness, vec3 world_axis) {
   Blend b = blend_for(glossiness);
   BlendTaps bt;
-  vec3 r = world_to_probe(world_axis, params.rotation);
-  vec2 uv = direction_to_uv(r);
+  bt.r = world_to_probe(world_axis, params.rotation);
+  vec2 uv = direction_to_uv(bt.r);
   bt.lower = level_taps(b.lower, uv);
   bt.upper = b.t > 0.0 ? level_taps(b.upper, uv) : bt.lower;
   bt.t = b.t;
   float g = clamp(glossiness, 0.0, 1.0);
   float v = (1.0 - g) / (3.0 - 2.0 * g);
   // level_variance of the mirror level is (pi/H)^2, the cloud's widest.
-  float sigma = sqrt(clamp(v, 0.0, level_variance[b.lower]));
-  bt.cloud = g < 1.0 && pem_table[b.lower].pole_blend == 0u && sigma > 0.0;
+  bt.sigma = sqrt(clamp(v, 0.0, level_variance[b.lower]));
+  bt.cloud = g < 1.0 && pem_table[b.lower].pole_blend == 0u && bt.sigma > 0.0;
   if (!bt.cloud) return bt;
   // Any frame around r: the taps are isotropic up to the spiral's turn.
-  vec3 helper = abs(r.y) < 0.9 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
-  vec3 e1 = normalize(cross(helper, r)), e2 = cross(r, e1);
-  for (uint i = 0u; i < kCloudTaps; ++i) {
-    // pem_cloud_tap: golden-angle spiral, radii at the Rayleigh quantiles.
-    float radius = sqrt(-2.0 * log(1.0 - (float(i) + 0.5) / float(kCloudTaps)));
-    float a = float(i) * 2.39996323;
-    vec2 t = radius * sigma * vec2(cos(a), sin(a));
-    bt.cloud_taps[i] = level_taps(b.lower, direction_to_uv(normalize(r + e1 * t.x + e2 * t.y)));
-  }
+  vec3 helper = abs(bt.r.y) < 0.9 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
+  bt.e1 = normalize(cross(helper, bt.r));
+  bt.e2 = cross(bt.r, bt.e1);
   // Columns as signed offsets from the centre's, so the box survives the seam.
   int w = int(pem_table[b.lower].width), cx = int(bt.lower.b.x.x);
   int lo = 0, hi = 0;
   uint y0 = bt.lower.b.y.x, y1 = bt.lower.b.y.y;
   for (uint i = 0u; i < kCloudTaps; ++i) {
-    Bilinear t = bt.cloud_taps[i].b;
+    Bilinear t = cloud_tap(bt, i).b;
     for (uint k = 0u; k < 2u; ++k) {
       int d = (int(t.x[k]) - cx + w + w / 2) % w - w / 2;
       lo = min(lo, d);
@@ -185,7 +191,7 @@ vec3 blended_sample(uint light, BlendTaps b) {
     bool rows = b.cloud_y1 >= level.footprint_y0 && b.cloud_y0 < level.footprint_y0 + level.footprint_height;
     bool columns = start < level.footprint_width || start + b.cloud_width > level.width;
     if (rows && columns) {
-      for (uint i = 0u; i < kCloudTaps; ++i) a += pem_sample(light, b.cloud_taps[i]);
+      for (uint i = 0u; i < kCloudTaps; ++i) a += pem_sample(light, cloud_tap(b, i));
       a /= float(kCloudTaps);
     }
   } else {
