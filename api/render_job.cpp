@@ -177,6 +177,7 @@ Expected<RenderResult> render_on_device(RenderSession& session, const RenderRequ
   shading.rotation = Degrees{request.probe_rotation_deg};
   shading.background = request.background;
   shading.background_colour = request.background_colour;
+  shading.depth_bounds = session.uses_depth_bounds();
   if (inputs == SurfaceInputs::BaseColour && shading.glossiness.value >= 1.0) {
     // The mirror reads the probe itself in r: no regions, stacks or shadows.
     PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, probe_image, ProbeLighting{}, ShadowMaps{}, shading));
@@ -236,6 +237,7 @@ Expected<RenderResult> render_on_device(RenderSession& session, const RenderRequ
     rendered.spread = radiance_weighted_spreads(probe_image, lighting.lights.lights);
     size_t bytes = 0;
     for (const gpu::Buffer& b : rendered.depths) bytes += size_t(b.size());
+    for (const gpu::Buffer& b : rendered.bounds) bytes += size_t(b.size());
     return std::pair<std::shared_ptr<const ShadowMaps>, size_t>(std::make_shared<ShadowMaps>(std::move(rendered)), bytes);
   }));
   clock.mark("shadow maps");

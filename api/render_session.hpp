@@ -39,6 +39,9 @@ struct SessionOptions {
   // Build every glossiness level of a probe's stacks, not only those the frame's materials
   // reach, so that one build serves every scene lit by that probe (batches of many scenes).
   bool every_pem_level = false;
+  // Shadow filtering skips receivers the maps' min/max depths decide (frame/depth_bounds.hpp);
+  // false filters every receiver: the same frames, for measuring what the skipping saves.
+  bool depth_bounds = true;
 };
 
 // A scene as imported (material override applied) and uploaded.
@@ -83,6 +86,7 @@ class RenderSession {
   // Made on first use: its pipeline's compilation is a large part of a small frame.
   Expected<const GBufferPass*> gbuffer_pass();
   bool builds_every_pem_level() const { return every_pem_level_; }
+  bool uses_depth_bounds() const { return depth_bounds_; }
   SessionStats stats() const {
     return {probes_.stats(), lighting_->stats(), scenes_.stats(), shadows_.stats(), light_sets_.stats()};
   }
@@ -95,7 +99,8 @@ class RenderSession {
         scenes_(options.scene_bytes),
         shadows_(options.shadow_bytes),
         light_sets_(options.light_set_bytes),
-        every_pem_level_(options.every_pem_level) {}
+        every_pem_level_(options.every_pem_level),
+        depth_bounds_(options.depth_bounds) {}
   gpu::Context* ctx_;
   LruCache<LoadedProbe> probes_;
   std::unique_ptr<LightingCache> lighting_;
@@ -103,6 +108,7 @@ class RenderSession {
   LruCache<ShadowMaps> shadows_;
   LruCache<LightSet> light_sets_;
   bool every_pem_level_;
+  bool depth_bounds_;
   std::mutex gbuffer_mutex_;
   std::optional<GBufferPass> gbuffer_;
 };

@@ -3,7 +3,9 @@
 // the stacks, the scene and the shadow maps (api/render_session.hpp). docs/performance.md.
 // Not a test: run by hand.
 //
-//   bench_render [--views N] [--size S] [--quality Q]
+//   bench_render [--views N] [--size S] [--quality Q] [--no-depth-bounds]
+// --no-depth-bounds: every receiver pays for the shadow filter (what the min/max depth
+// pyramids save).
 // Scenes: the built-in default, and the shared helmet (metallic-roughness, textures)
 // when ../shared is beside the repository.
 #include <algorithm>
@@ -49,13 +51,15 @@ pem::Camera orbit(const pem::Camera& c, double angle) {
 int main(int argc, char** argv) {
   uint32_t views = 4, size = 512;
   std::string quality = "balanced";
+  pem::api::SessionOptions options;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--views" && i + 1 < argc) views = uint32_t(std::stoul(argv[++i]));
     else if (a == "--size" && i + 1 < argc) size = uint32_t(std::stoul(argv[++i]));
     else if (a == "--quality" && i + 1 < argc) quality = argv[++i];
+    else if (a == "--no-depth-bounds") options.depth_bounds = false;
     else {
-      std::fprintf(stderr, "usage: bench_render [--views N] [--size S] [--quality draft|balanced|high]\n");
+      std::fprintf(stderr, "usage: bench_render [--views N] [--size S] [--quality draft|balanced|high] [--no-depth-bounds]\n");
       return 2;
     }
   }
@@ -69,11 +73,11 @@ int main(int argc, char** argv) {
   if (std::filesystem::is_directory(shared))
     cases.push_back({"DamagedHelmet, venice.hdr", (shared / "scenes/DamagedHelmet/glTF/DamagedHelmet.gltf").string(),
                      (shared / "probes/venice.hdr").string(), {{2.68, 1.70, 3.64}, {0.0, 0.0, -0.19}, {0, 1, 0}, 40}});
-  std::printf("device: %s; %u x %u, quality %s, %u views each\n", (*ctx)->info().name.c_str(), size, size,
-              quality.c_str(), views);
+  std::printf("device: %s; %u x %u, quality %s, %u views each%s\n", (*ctx)->info().name.c_str(), size, size,
+              quality.c_str(), views, options.depth_bounds ? "" : ", no depth bounds");
   std::printf("| scene | cold first view (s) | warm further view (s, mean) | cold / warm |\n|---|---|---|---|\n");
   for (const Case& c : cases) {
-    auto session = pem::api::RenderSession::create(**ctx);
+    auto session = pem::api::RenderSession::create(**ctx, options);
     if (!session.ok()) return 1;
     auto parsed = pem::api::parse_render_request_text("{\"quality\": \"" + quality + "\"}");
     if (!parsed.ok()) {

@@ -15,6 +15,7 @@ layout(local_size_x = 8, local_size_y = 8) in;
 #include "material_model.glsl"
 #include "light_frame.glsl"
 #include "pem_level_entry.glsl"
+#include "depth_bounds_params.glsl"
 
 layout(std430, binding = 0) readonly buffer Position { vec4 position[]; };
 layout(std430, binding = 1) readonly buffer Normal { vec4 normal[]; };
@@ -26,6 +27,7 @@ layout(std430, binding = 6) readonly buffer ShadowDepth { float shadow_depth[]; 
 // lit_shading_pass.cpp makes them all.
 layout(std430, binding = 7) readonly buffer ShadowFrames {
   ShadowTap shadow_taps[kShadowTaps];
+  DepthBoundsLayout depth_bounds;
   LightFrame light_frames[];
 };
 layout(std430, binding = 8) readonly buffer PemTexels { float pem[]; };
@@ -37,6 +39,8 @@ layout(std430, binding = 11) buffer Frame { vec4 frame[]; };
 #include "probe_buffers.glsl"
 // VIS_i traced per pixel and light (pixel-major), used where params.traced = 1.
 layout(std430, binding = 16) readonly buffer TracedVisibility { float traced_visibility[]; };
+// The depth pyramids of this dispatch's maps (renderer/frame/depth_bounds.hpp).
+layout(std430, binding = 17) readonly buffer DepthBounds { DepthPlane bounds[]; };
 
 #include "shade_lit_params.glsl"
 
@@ -226,6 +230,51 @@ bool tap_lit(ShadowLookup q, vec2 o, out float blocker) {
   return q.z + dot(q.slope, vec2(t) - q.s) <= blocker + q.bias;
 }
 
+// Whether one pyramid texel (block centre `centre`) decides every tap over the map texels
+// [r0, r1]: 1 all lit, 0 all shadowed, -1 neither. The receiver's plane and the block's are
+// both linear there, so their extremes sit at the rectangle's corners.
+float block_decision(ShadowLookup q, DepthPlane b, vec2 centre, vec2 r0, vec2 r1, float slack) {
+  vec2 mid = 0.5 * (r0 + r1), half_extent = 0.5 * (r1 - r0);
+  float receiver = q.z + dot(q.slope, mid - q.s);
+  float receiver_reach = dot(abs(q.slope), half_extent);
+  // The receiver's depth minus the block's plane (world units).
+  float gap = receiver - q.range * (b.plane.x + dot(b.plane.yz, mid - centre));
+  float gap_reach = dot(abs(q.slope - q.range * b.plane.yz), half_extent);
+  float lit = q.bias - slack, shadowed = q.bias + slack;
+  if (gap + gap_reach + q.range * b.spread.x <= lit || receiver + receiver_reach <= q.range * b.plane.w + lit) return 1.0;
+  if (gap - gap_reach - q.range * b.spread.y > shadowed || receiver - receiver_reach > q.range * b.spread.z + shadowed)
+    return 0.0;
+  return -1.0;
+}
+
+// 1 or 0 where the depth pyramid decides every tap within `reach` texels of the receiver
+// alike, -1 where the taps must decide: one to four texels of the lowest level whose
+// texels are at least the footprint's width.
+float decided_visibility(ShadowLookup q, uint light, float reach) {
+  if (depth_bounds.levels == 0u) return -1.0;
+  ivec2 last = ivec2(q.size - 1);
+  ivec2 lo = clamp(ivec2(floor(q.s - reach + 0.5)), ivec2(0), last);
+  ivec2 hi = clamp(ivec2(floor(q.s + reach + 0.5)), ivec2(0), last);
+  // Rounding in the taps' own sums must not flip a decision.
+  float slack = 1e-5 * (q.range + abs(q.z) + dot(abs(q.slope), vec2(hi - lo) + 1.0)) + 1e-6 * dot(abs(q.slope), abs(q.s));
+  int extent = max(hi.x - lo.x, hi.y - lo.y);
+  uint k = clamp(extent <= 1 ? 1u : uint(findMSB(extent - 1)) + 1u, depth_bounds.first_level, depth_bounds.levels);
+  uvec4 level = depth_bounds.level[k];
+  uvec2 t0 = uvec2(lo) >> k, t1 = uvec2(hi) >> k;
+  uint base = (light - params.first_light) * depth_bounds.pyramid_texels + level.x;
+  float block = float(1u << k);
+  float decided = -1.0;
+  for (uint y = t0.y; y <= t1.y; ++y)
+    for (uint x = t0.x; x <= t1.x; ++x) {
+      vec2 b0 = vec2(x, y) * block;
+      vec2 r0 = max(vec2(lo), b0), r1 = min(vec2(hi), b0 + block - 1.0);
+      float d = block_decision(q, bounds[base + y * level.y + x], b0 + 0.5 * (block - 1.0), r0, r1, slack);
+      if (d < 0.0 || (decided >= 0.0 && d != decided)) return -1.0;
+      decided = d;
+    }
+  return decided;
+}
+
 // VIS_i: the fraction of the light's region seen from p, as a percentage-closer filter
 // whose width follows the region's radiance-weighted spread and the blocker's distance
 // (PCSS). A region without spread (one texel) casts a hard shadow, filtered 2x2.
@@ -263,6 +312,11 @@ float visibility(uint light, vec3 p, vec3 n, vec3 shading) {
   // Blockers can be anywhere between p and the near face: search the widest footprint.
   float world_texel = max(texel.x, texel.y);
   float search = min(tan(min(kOuterTap * sigma, 1.4)) * q.z / world_texel, kMaxPenumbraTexels);
+  // The filter's taps reach no farther than its widest width (blockers at the map's near
+  // face) or the search.
+  float filter_reach = kOuterTap * min(tan(min(sigma, 1.4)) * abs(q.z) / world_texel, kMaxPenumbraTexels / kOuterTap);
+  float decided = decided_visibility(q, light, max(abs(search), filter_reach));
+  if (decided >= 0.0) return decided;
   float sum = 0.0, count = 0.0;
   for (uint i = 0u; i < kShadowTaps; ++i)
     if (!tap_lit(q, shadow_taps[i].search * (search / kOuterTap), blocker)) {

@@ -6,6 +6,8 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
+#include "frame/camera.hpp"
+#include "frame/depth_bounds.hpp"
 #include "frame/gbuffer_pass.hpp"
 #include "frame/gpu_mesh.hpp"
 #include "frame/lit_shading_pass.hpp"
@@ -14,6 +16,7 @@
 #include "test_inputs.hpp"
 #include "lighting/probe_lighting.hpp"
 #include "probe/equirect.hpp"
+#include "probe/light_spread.hpp"
 #include "test_lit_frame.hpp"
 #include "test_scenes.hpp"
 
@@ -202,6 +205,100 @@ TEST_F(GpuTest, EveryMapOfABatchedSubmissionEqualsTheMapRenderedAlone) {
   for (size_t i : {size_t(0), size_t(63), size_t(64), size_t(69)}) {
     const auto alone = maps_of(gpu(), scene, {toward[i]}, pem::SurfaceInputs::BaseColour, 32);
     EXPECT_EQ(map_depths(all, i), map_depths(alone, 0)) << "map " << i;
+  }
+}
+
+// Each texel of a map's depth pyramid bounds every depth of its block: within its plane's
+// deviations, between its least and greatest depth (those exact), also for a map size
+// that does not halve evenly; and on a tilted plane (the ground seen aslant) the plane
+// fits, so its deviations are near zero.
+TEST_F(GpuTest, EveryDepthPyramidTexelBoundsTheDepthsOfItsBlock) {
+  const std::vector<glm::dvec3> toward{glm::normalize(glm::dvec3(0.3, 1, 0.2)), glm::normalize(glm::dvec3(-1, 0.4, 0.5)),
+                                       glm::normalize(glm::dvec3(0.2, 0.3, -1))};
+  const uint32_t size = 100;
+  const auto maps = maps_of(gpu(), ground_and_sphere(true, 0.3f), toward, pem::SurfaceInputs::BaseColour, size);
+  ASSERT_EQ(maps.bounds.size(), maps.depths.size());
+  const pem::DepthBoundsLayout layout = pem::depth_bounds_layout(size);
+  ASSERT_EQ(layout.first_level, 3u);
+  ASSERT_EQ(layout.levels, 7u);  // 13, 7, 4, 2, 1 texels a side
+  for (size_t m = 0; m < toward.size(); ++m) {
+    const auto depths = map_depths(maps, m);
+    std::vector<pem::DepthPlane> pyramid(layout.pyramid_texels);
+    const auto offset = VkDeviceSize(m % maps.maps_per_buffer) * layout.pyramid_texels * sizeof(pem::DepthPlane);
+    ASSERT_TRUE(maps.bounds[m / maps.maps_per_buffer].download(std::as_writable_bytes(std::span(pyramid)), offset).ok());
+    size_t covered_blocks = 0, flat_blocks = 0;
+    for (uint32_t k = layout.first_level; k <= layout.levels; ++k) {
+      const uint32_t n = layout.level[k].y, block = 1u << k;
+      for (uint32_t y = 0; y < n; ++y)
+        for (uint32_t x = 0; x < n; ++x) {
+          const pem::DepthPlane b = pyramid[layout.level[k].x + y * n + x];
+          const glm::dvec2 centre(x * block + 0.5 * (block - 1), y * block + 0.5 * (block - 1));
+          float lo = 2.0f, hi = -1.0f;
+          for (uint32_t v = y * block; v < std::min((y + 1) * block, size); ++v)
+            for (uint32_t u = x * block; u < std::min((x + 1) * block, size); ++u) {
+              const float d = depths[size_t(v) * size + u];
+              lo = std::min(lo, d);
+              hi = std::max(hi, d);
+              const double fit = b.plane.x + b.plane.y * (u - centre.x) + b.plane.z * (v - centre.y);
+              ASSERT_GE(d, fit - b.spread.x - 1e-6) << "map " << m << " level " << k << " texel " << u << "," << v;
+              ASSERT_LE(d, fit + b.spread.y + 1e-6) << "map " << m << " level " << k << " texel " << u << "," << v;
+            }
+          ASSERT_EQ(b.plane.w, lo) << "map " << m << " level " << k;
+          ASSERT_EQ(b.spread.z, hi) << "map " << m << " level " << k;
+          if (k == layout.first_level && hi < 1.0f) {
+            ++covered_blocks;
+            flat_blocks += b.spread.x + b.spread.y < 1e-4f;
+          }
+        }
+    }
+    // The sphere is small: most of the covered first-level blocks see the ground alone.
+    EXPECT_GT(2 * flat_blocks, covered_blocks) << "map " << m;
+    EXPECT_GT(covered_blocks, 10u) << "map " << m;
+  }
+}
+
+// Skipping the filter where the depth bounds decide it is exact: soft shadows (lights with
+// spread, both material inputs) shade the same frame with and without the pyramids.
+TEST_F(GpuTest, SoftShadowsShadedWithDepthBoundsEqualTheFilterAtEveryReceiver) {
+  auto& ctx = gpu();
+  const pem::Scene scene = ground_and_sphere(true, 1.0f);
+  const pem::Image probe = pem::testing::sun_probe(256, glm::normalize(glm::dvec3(1, 0.6, 0.3)));
+  auto mesh = pem::upload_mesh(ctx, scene);
+  ASSERT_TRUE(mesh.ok()) << mesh.error().message;
+  auto pass = pem::GBufferPass::create(ctx);
+  ASSERT_TRUE(pass.ok()) << pass.error().message;
+  auto basis = pem::make_camera_basis({{4, 5, 6}, {0, 0.5, 0}, {0, 1, 0}, 50}, 128, 128);
+  ASSERT_TRUE(basis.ok()) << basis.error().message;
+  pem::ProbeLightingParams params;
+  params.lights = 16;
+  params.pem.base_width = 64;
+  auto lighting = pem::build_probe_lighting(ctx, probe, params);
+  ASSERT_TRUE(lighting.ok()) << lighting.error().message;
+  std::vector<glm::dvec3> toward;
+  for (const auto& l : lighting->lights.lights) toward.push_back(l.direction);
+  for (const pem::SurfaceInputs inputs : {pem::SurfaceInputs::BaseColour, pem::SurfaceInputs::MetallicRoughness}) {
+    auto gbuffer = pass->render(*mesh, *basis, inputs);
+    ASSERT_TRUE(gbuffer.ok()) << gbuffer.error().message;
+    auto maps = pem::render_shadow_maps(ctx, *mesh, toward, 256, inputs);
+    ASSERT_TRUE(maps.ok()) << maps.error().message;
+    maps->spread = pem::radiance_weighted_spreads(probe, lighting->lights.lights);
+    pem::ShadingOptions shading;
+    shading.inputs = inputs;
+    shading.glossiness = pem::Glossiness{0.3};
+    auto decided = pem::shade_lit(ctx, *gbuffer, *basis, probe, *lighting, *maps, shading);
+    shading.depth_bounds = false;
+    auto filtered = pem::shade_lit(ctx, *gbuffer, *basis, probe, *lighting, *maps, shading);
+    ASSERT_TRUE(decided.ok()) << decided.error().message;
+    ASSERT_TRUE(filtered.ok()) << filtered.error().message;
+    // The sun's shadow is in the frame, so lit, shadowed and penumbra receivers all occur.
+    float darkest = 1e30f, brightest = 0.0f;
+    for (size_t i = 0; i < filtered->pixels.size(); i += 4)
+      if (filtered->pixels[i + 3] > 0.0f) {
+        darkest = std::min(darkest, filtered->pixels[i]);
+        brightest = std::max(brightest, filtered->pixels[i]);
+      }
+    EXPECT_LT(darkest, 0.2f * brightest);
+    EXPECT_EQ(decided->pixels, filtered->pixels) << "inputs " << int(inputs);
   }
 }
 

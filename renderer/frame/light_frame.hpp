@@ -1,7 +1,7 @@
 #pragma once
 // What the shadow filter reads per frame and per light, mirroring shaders/light_frame.glsl
 // field for field (std430 offsets, checked below). The buffer holds kShadowTaps ShadowTaps,
-// then one LightFrame per light.
+// the maps' DepthBoundsLayout, then one LightFrame per light.
 #include <cstddef>
 #include <cstdint>
 
@@ -43,8 +43,25 @@ static_assert(offsetof(LightFrame, origin) == 48);
 static_assert(offsetof(LightFrame, spread) == 60);
 static_assert(offsetof(LightFrame, tap_directions) == 64);
 
-// Where the first LightFrame starts: after the taps, at the struct's 16-byte alignment.
-constexpr size_t kLightFramesOffset = kShadowTaps * sizeof(ShadowTap);
+constexpr uint32_t kMaxDepthBoundsLevels = 16;
+
+// Where a map's depth pyramid (frame/depth_bounds.hpp) keeps each level: level[k] = (first
+// texel in the map's pyramid, texels per side) for k = first_level .. levels, each texel
+// covering 2^k x 2^k map texels; level[0] is the map itself. levels = 0: no pyramid, and
+// every receiver pays for the filter.
+struct DepthBoundsLayout {
+  uint32_t pyramid_texels;
+  uint32_t levels;
+  uint32_t first_level;
+  uint32_t unused;
+  glm::uvec4 level[kMaxDepthBoundsLevels];
+};
+static_assert(sizeof(DepthBoundsLayout) == 272);
+static_assert(offsetof(DepthBoundsLayout, level) == 16);
+
+constexpr size_t kDepthBoundsOffset = kShadowTaps * sizeof(ShadowTap);
+// Where the first LightFrame starts: after the layout, at the struct's 16-byte alignment.
+constexpr size_t kLightFramesOffset = kDepthBoundsOffset + sizeof(DepthBoundsLayout);
 static_assert(kLightFramesOffset % 16 == 0);
 
 }  // namespace pem

@@ -11,6 +11,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
 
+#include "frame/depth_bounds.hpp"
 #include "frame/light_frame.hpp"
 #include "frame/pem_level_entry.hpp"
 #include "frame/shade_lit_params.hpp"
@@ -83,8 +84,9 @@ LightFrame light_frame(const ShadowFrame& f, double spread) {
   return lf;
 }
 
-// The shadow filter's buffer: the taps, then each light's frame.
-Expected<gpu::Buffer> upload_light_frames(gpu::Context& ctx, const ShadowMaps& maps) {
+// The shadow filter's buffer: the taps, the maps' pyramid layout (none: levels 0), then
+// each light's frame.
+Expected<gpu::Buffer> upload_light_frames(gpu::Context& ctx, const ShadowMaps& maps, bool depth_bounds) {
   std::array<ShadowTap, kShadowTaps> taps;
   for (uint32_t i = 0; i < kShadowTaps; ++i)
     taps[i] = {glm::vec2(gaussian_tap(i, 0.0)), glm::vec2(gaussian_tap(i, kFilterTurn))};
@@ -93,6 +95,10 @@ Expected<gpu::Buffer> upload_light_frames(gpu::Context& ctx, const ShadowMaps& m
     lights.push_back(light_frame(maps.frames[i], i < maps.spread.size() ? maps.spread[i] : 0.0));
   PEM_TRY(buffer, gpu::Buffer::create(ctx, kLightFramesOffset + lights.size() * sizeof(LightFrame)));
   PEM_CHECK(buffer.upload(std::span<const ShadowTap>(taps)));
+  DepthBoundsLayout layout{};
+  if (depth_bounds && !maps.depths.empty() && maps.bounds.size() == maps.depths.size())
+    layout = depth_bounds_layout(maps.size);
+  PEM_CHECK(buffer.upload(std::as_bytes(std::span<const DepthBoundsLayout>(&layout, 1)), kDepthBoundsOffset));
   if (!lights.empty()) PEM_CHECK(buffer.upload(std::as_bytes(std::span<const LightFrame>(lights)), kLightFramesOffset));
   return buffer;
 }
@@ -163,14 +169,14 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
   params.built_levels = uint32_t(built.size());
   params.mode = shading.inputs == SurfaceInputs::MetallicRoughness ? 0u : 1u;
 
-  constexpr uint32_t kBindings = 13 + gpu::kProbeBufferCount;
+  constexpr uint32_t kBindings = 14 + gpu::kProbeBufferCount;
   PEM_TRY(kernel, ctx.kernel(shade_lit_comp, kBindings, sizeof(ShadeLitParams)));
   std::array<gpu::Buffer, 6> targets;
   for (gpu::Buffer& target : targets) {
     PEM_TRY(buffer, gpu::Buffer::create(ctx, pixels * 16));
     target = std::move(buffer);
   }
-  PEM_TRY(frame_buffer, upload_light_frames(ctx, maps));
+  PEM_TRY(frame_buffer, upload_light_frames(ctx, maps, shading.depth_bounds));
   PEM_TRY(pem_texels, gpu::upload_buffer(ctx, std::span<const float>(texels)));
   PEM_TRY(pem_table, gpu::upload_buffer(ctx, std::span<const PemLevelEntry>(table)));
   PEM_TRY(variances, gpu::upload_buffer(ctx, std::span<const float>(variance)));
@@ -180,9 +186,9 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
   const std::vector<float> no_traced(1, 1.0f);
   const bool traced_given = traced_visibility && !traced_visibility->empty();
   PEM_TRY(traced, gpu::upload_buffer(ctx, std::span<const float>(traced_given ? *traced_visibility : no_traced)));
-  // A frame without lights (the mirror) still binds a depth buffer.
+  // A frame without lights (the mirror), or maps without pyramids, still binds buffers there.
   gpu::Buffer no_maps;
-  if (maps.depths.empty()) {
+  if (maps.depths.empty() || maps.bounds.size() < maps.depths.size()) {
     PEM_TRY(placeholder, gpu::Buffer::create(ctx, 16));
     no_maps = std::move(placeholder);
   }
@@ -196,6 +202,7 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
     for (size_t t = 0; t < targets.size(); ++t) gbuffer.targets.colors[t].record_copy_to(cmd, targets[t].handle());
     for (uint32_t b = 0; b < batches && recorded.ok(); ++b) {
       const gpu::Buffer& depths = maps.depths.empty() ? no_maps : maps.depths[b];
+      const gpu::Buffer& bounds = b < maps.bounds.size() ? maps.bounds[b] : no_maps;
       ShadeLitParams batch = params;
       batch.first_light = b * per_batch;
       batch.batch_lights = std::min(params.light_count - std::min(params.light_count, batch.first_light), per_batch);
@@ -205,7 +212,7 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
       const std::array<const gpu::Buffer*, kBindings> bindings{
           &targets[0],       &targets[1],       &targets[2],       &targets[3], &targets[4], &targets[5],
           &depths,           &frame_buffer,     &pem_texels,       &pem_table,  &variances,  &out,
-          probe_bindings[0], probe_bindings[1], probe_bindings[2], probe_bindings[3], &traced};
+          probe_bindings[0], probe_bindings[1], probe_bindings[2], probe_bindings[3], &traced,          &bounds};
       recorded = kernel->record(cmd, arena, bindings, gpu::push_bytes(batch), (camera.width + 7) / 8,
                                (camera.height + 7) / 8);
     }

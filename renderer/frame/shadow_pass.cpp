@@ -6,6 +6,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "frame/depth_bounds.hpp"
 #include "frame/shadow_params.hpp"
 #include "gpu/raster_pipeline.hpp"
 #include "shaders/shadow.frag.h"
@@ -62,7 +63,7 @@ Expected<ShadowMaps> render_shadow_maps(gpu::Context& ctx, const GpuMesh& mesh,
   const VkDeviceSize map_bytes = VkDeviceSize(size) * size * sizeof(float);
   if (map_bytes > ctx.info().max_storage_buffer_range)
     return make_error(ErrorCode::LimitExceeded, "a shadow map of " + std::to_string(size) + "^2 exceeds the device's storage-buffer range");
-  maps.maps_per_buffer = uint32_t(std::min<VkDeviceSize>(ctx.info().max_storage_buffer_range / map_bytes, 1u << 16));
+  maps.maps_per_buffer = uint32_t(std::min<VkDeviceSize>(ctx.info().max_storage_buffer_range / map_bytes, 65535u));
   for (size_t first = 0; first < std::max<size_t>(toward_light.size(), 1); first += maps.maps_per_buffer) {
     const size_t count = std::clamp<size_t>(toward_light.size() - std::min(first, toward_light.size()), 1, maps.maps_per_buffer);
     PEM_TRY(depths, gpu::Buffer::create(ctx, count * map_bytes));
@@ -138,6 +139,8 @@ Expected<ShadowMaps> render_shadow_maps(gpu::Context& ctx, const GpuMesh& mesh,
     }));
     PEM_CHECK(recorded);
   }
+  PEM_TRY(bounds, build_depth_bounds(ctx, maps.depths, toward_light.size(), maps.maps_per_buffer, size));
+  maps.bounds = std::move(bounds);
   return maps;
 }
 

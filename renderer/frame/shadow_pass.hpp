@@ -36,6 +36,8 @@ struct ShadowMaps {
   // each, so no buffer exceeds the device's storage-buffer range.
   std::vector<gpu::Buffer> depths;
   uint32_t maps_per_buffer = 1;
+  // Beside each buffer of maps, their min/max depth pyramids (frame/depth_bounds.hpp).
+  std::vector<gpu::Buffer> bounds;
 };
 
 // Renders one map per entry of `toward_light`. With the metallic-roughness inputs, alpha
