@@ -133,6 +133,23 @@ class StageClock {
   std::chrono::steady_clock::time_point last_;
 };
 
+// The probe and the stacks of `lighting` on the device, packed for the shading options'
+// glossiness range: uploaded once, then from the session while it keeps them.
+Expected<std::shared_ptr<const DeviceLighting>> device_lighting(RenderSession& session, const Image& probe,
+                                                                const std::string& lighting_key,
+                                                                const ProbeLighting& lighting,
+                                                                const ShadingOptions& shading) {
+  const std::string key = lighting_key + "/shaded=" + std::to_string(shading.min_glossiness) + "," +
+                          std::to_string(shading.max_glossiness);
+  return session.device_lighting().get_or_build(
+      key, [&]() -> Expected<std::pair<std::shared_ptr<const DeviceLighting>, size_t>> {
+        PEM_TRY(uploaded, upload_lighting(session.gpu(), probe, lighting, shading.min_glossiness, shading.max_glossiness));
+        const size_t bytes = uploaded.bytes();
+        return std::pair<std::shared_ptr<const DeviceLighting>, size_t>(
+            std::make_shared<DeviceLighting>(std::move(uploaded)), bytes);
+      });
+}
+
 Expected<RenderResult> render_traced(RenderSession& session, const RenderRequest& request, const LoadedProbe& probe) {
   PEM_TRY(loaded_scene, session_scene(session, request.scene, request.material_override));
   return render_reference_job(request, probe, loaded_scene->scene, material_shading(request));
@@ -180,7 +197,8 @@ Expected<RenderResult> render_on_device(RenderSession& session, const RenderRequ
   shading.depth_bounds = session.uses_depth_bounds();
   if (inputs == SurfaceInputs::BaseColour && shading.glossiness.value >= 1.0) {
     // The mirror reads the probe itself in r: no regions, stacks or shadows.
-    PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, probe_image, ProbeLighting{}, ShadowMaps{}, shading));
+    PEM_TRY(device, device_lighting(session, probe_image, probe.pixel_hash.hex() + "/probe", ProbeLighting{}, shading));
+    PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, *device, ShadowMaps{}, shading));
     clock.mark("shading");
     result.frame = std::move(frame);
     result.notes.push_back("shading: mirror lookups in the probe, without visibility");
@@ -213,10 +231,14 @@ Expected<RenderResult> render_on_device(RenderSession& session, const RenderRequ
     result.notes.push_back("lights: " + std::to_string(produced - lighting.lights.lights.size()) + " of " +
                            std::to_string(produced) + " add nothing to the visible surfaces and are skipped");
 
+  std::string kept_key = lighting_key + "/kept=";
+  for (uint32_t i : kept.index) kept_key += std::to_string(i) + ",";
+  PEM_TRY(device, device_lighting(session, probe_image, kept_key, lighting, shading));
+
   if (request.visibility == VisibilitySource::RayTraced) {
     PEM_TRY(traced, traced_visibility(scene, probe_image, lighting.lights.lights, positions, normals, inputs, request));
     clock.mark("traced visibility");
-    PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, probe_image, lighting, ShadowMaps{}, shading, &traced));
+    PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, *device, ShadowMaps{}, shading, &traced));
     clock.mark("shading");
     result.frame = std::move(frame);
     result.notes.push_back("shading: " + std::to_string(lighting.lights.lights.size()) +
@@ -226,10 +248,8 @@ Expected<RenderResult> render_on_device(RenderSession& session, const RenderRequ
   }
 
   const uint32_t map_size = request_shadow_map_size(request);
-  std::string shadow_key = lighting_key + "/rotation=" + std::to_string(request.probe_rotation_deg) + "/" +
-                           scene_id + "/size=" +
-                           std::to_string(map_size) + "/inputs=" + std::to_string(int(inputs)) + "/kept=";
-  for (uint32_t i : kept.index) shadow_key += std::to_string(i) + ",";
+  const std::string shadow_key = kept_key + "/rotation=" + std::to_string(request.probe_rotation_deg) + "/" +
+                                 scene_id + "/size=" + std::to_string(map_size) + "/inputs=" + std::to_string(int(inputs));
   PEM_TRY(maps, session.shadows().get_or_build(shadow_key, [&]() -> Expected<std::pair<std::shared_ptr<const ShadowMaps>, size_t>> {
     std::vector<glm::dvec3> toward;
     for (const Light& l : lighting.lights.lights) toward.push_back(world_direction(l.direction, shading.rotation));
@@ -241,7 +261,7 @@ Expected<RenderResult> render_on_device(RenderSession& session, const RenderRequ
     return std::pair<std::shared_ptr<const ShadowMaps>, size_t>(std::make_shared<ShadowMaps>(std::move(rendered)), bytes);
   }));
   clock.mark("shadow maps");
-  PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, probe_image, lighting, *maps, shading));
+  PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, *device, *maps, shading));
   clock.mark("shading");
   result.frame = std::move(frame);
   result.notes.push_back("shading: " + std::to_string(lighting.lights.lights.size()) +

@@ -19,6 +19,7 @@ Expected<const GBufferPass*> RenderSession::gbuffer_pass() {
 void RenderSession::replace_device(gpu::Context& fresh) {
   scenes_.clear();
   shadows_.clear();
+  device_lighting_.clear();
   {
     std::lock_guard lock(gbuffer_mutex_);
     gbuffer_.reset();

@@ -15,6 +15,7 @@
 #include "cache/content_hash.hpp"
 #include "cache/lru_cache.hpp"
 #include "core/expected.hpp"
+#include "frame/device_lighting.hpp"
 #include "frame/gbuffer_pass.hpp"
 #include "frame/gpu_mesh.hpp"
 #include "frame/shadow_pass.hpp"
@@ -33,6 +34,8 @@ struct SessionOptions {
   size_t lighting_bytes = size_t(512) << 20;
   size_t scene_bytes = size_t(1) << 30;
   size_t shadow_bytes = size_t(1) << 30;
+  // Probes and packed PEM stacks on the device, per lighting and glossiness range.
+  size_t device_lighting_bytes = size_t(512) << 20;
   size_t light_set_bytes = size_t(16) << 20;
   std::optional<std::filesystem::path> disk_cache;  // the lighting cache's disk tier
   LogSink log;  // what the disk tier cannot return: bad files removed, failed writes
@@ -61,7 +64,7 @@ struct LoadedProbe {
 };
 
 struct SessionStats {
-  CacheStats probes, lighting, scenes, shadows, light_sets;
+  CacheStats probes, lighting, scenes, shadows, light_sets, device_lighting;
 };
 
 class RenderSession {
@@ -70,7 +73,7 @@ class RenderSession {
 
   gpu::Context& gpu() const { return *ctx_; }
   // Renders on `fresh` from now on, after a device loss: drops what lives on the old device
-  // (scenes, shadow maps, the G-buffer pipeline) while that device is still open, and keeps
+  // (scenes, shadow maps, packed stacks, the G-buffer pipeline) while that device is still open, and keeps
   // the host data (decoded probes, lights and PEM stacks). No render may be running.
   void replace_device(gpu::Context& fresh);
   // Keyed by the probe file's path, size and modification time, or by the caller's key
@@ -83,12 +86,14 @@ class RenderSession {
   // images a .gltf names are not checked) and the material override.
   LruCache<DeviceScene>& scenes() { return scenes_; }
   LruCache<ShadowMaps>& shadows() { return shadows_; }
+  LruCache<DeviceLighting>& device_lighting() { return device_lighting_; }
   // Made on first use: its pipeline's compilation is a large part of a small frame.
   Expected<const GBufferPass*> gbuffer_pass();
   bool builds_every_pem_level() const { return every_pem_level_; }
   bool uses_depth_bounds() const { return depth_bounds_; }
   SessionStats stats() const {
-    return {probes_.stats(), lighting_->stats(), scenes_.stats(), shadows_.stats(), light_sets_.stats()};
+    return {probes_.stats(),      lighting_->stats(), scenes_.stats(), shadows_.stats(), light_sets_.stats(),
+            device_lighting_.stats()};
   }
 
  private:
@@ -99,6 +104,7 @@ class RenderSession {
         scenes_(options.scene_bytes),
         shadows_(options.shadow_bytes),
         light_sets_(options.light_set_bytes),
+        device_lighting_(options.device_lighting_bytes),
         every_pem_level_(options.every_pem_level),
         depth_bounds_(options.depth_bounds) {}
   gpu::Context* ctx_;
@@ -107,6 +113,7 @@ class RenderSession {
   LruCache<DeviceScene> scenes_;
   LruCache<ShadowMaps> shadows_;
   LruCache<LightSet> light_sets_;
+  LruCache<DeviceLighting> device_lighting_;
   bool every_pem_level_;
   bool depth_bounds_;
   std::mutex gbuffer_mutex_;

@@ -38,6 +38,16 @@ TEST_F(GpuTest, FurtherViewOfASceneReusesItsStacksSceneAndShadowMaps) {
   EXPECT_EQ(stats.shadows.hits, 1u);
 }
 
+// The probe and the packed stacks stay on the device: a further view uploads neither.
+TEST_F(GpuTest, FurtherViewsShadeFromTheProbeAndStacksAlreadyOnTheDevice) {
+  auto session = pem::api::RenderSession::create(gpu());
+  ASSERT_TRUE(session.ok()) << session.error().message;
+  for (double x : {0.0, 0.3, 0.6}) ASSERT_TRUE(pem::api::render(**session, view(x)).ok());
+  const auto stats = (*session)->stats().device_lighting;
+  EXPECT_EQ(stats.builds, 1u);
+  EXPECT_EQ(stats.hits, 2u);
+}
+
 TEST_F(GpuTest, SessionFrameEqualsAFreshRenderOfTheSameRequest) {
   auto session = pem::api::RenderSession::create(gpu());
   ASSERT_TRUE(session.ok());

@@ -13,43 +13,14 @@
 
 #include "frame/depth_bounds.hpp"
 #include "frame/light_frame.hpp"
-#include "frame/pem_level_entry.hpp"
 #include "frame/shade_lit_params.hpp"
 #include "gpu/buffer.hpp"
 #include "gpu/compute_kernel.hpp"
 #include "gpu/probe_buffers.hpp"
-#include "pem/pem_levels.hpp"
 #include "shaders/shade_lit.comp.h"
 
 namespace pem {
 namespace {
-
-// The mean of a level's row: lookups past the row's centres blend toward it at the pole,
-// as pem_level_sample does.
-glm::vec3 row_mean(const PemLevel& level, uint32_t row) {
-  glm::dvec3 sum(0.0);
-  for (uint32_t x = 0; x < level.width; ++x) sum += level.texel(x, row);
-  return glm::vec3(sum / double(level.width));
-}
-
-// Appends a level's sparse texels; returns its entry of the table (the mirror level keeps
-// the plain bilinear lookup at the poles, as pem_level_sample does).
-PemLevelEntry pack_level(const PemLevel& level, std::vector<float>& texels) {
-  PemLevelEntry e{};
-  e.texel_offset = uint32_t(texels.size());
-  e.width = level.width;
-  e.height = level.height;
-  e.pole_blend = level.glossiness < 1.0 ? 1u : 0u;
-  texels.insert(texels.end(), level.rgb.begin(), level.rgb.end());
-  const TexelRect& fp = level.footprint;
-  e.footprint_x0 = fp.x0;
-  e.footprint_y0 = fp.y0;
-  e.footprint_width = fp.x1 - fp.x0;
-  e.footprint_height = fp.y1 - fp.y0;
-  e.top_mean = row_mean(level, 0);
-  e.bottom_mean = row_mean(level, level.height - 1);
-  return e;
-}
 
 // The shadow filter's taps of a 2D Gaussian of unit variance per axis (golden-angle spiral,
 // radii at the Rayleigh quantiles; shade_lit.comp's kOuterTap); the filter's are the
@@ -108,50 +79,30 @@ Expected<gpu::Buffer> upload_light_frames(gpu::Context& ctx, const ShadowMaps& m
 Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const CameraBasis& camera, const Image& probe,
                           const ProbeLighting& lighting, const ShadowMaps& maps, const ShadingOptions& shading,
                           const std::vector<float>* traced_visibility) {
-  const auto& stacks = lighting.pems.stacks;
+  PEM_TRY(device, upload_lighting(ctx, probe, lighting, shading.min_glossiness, shading.max_glossiness));
+  return shade_lit(ctx, gbuffer, camera, device, maps, shading, traced_visibility);
+}
+
+Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const CameraBasis& camera,
+                          const DeviceLighting& lighting, const ShadowMaps& maps, const ShadingOptions& shading,
+                          const std::vector<float>* traced_visibility) {
   const size_t pixels = size_t(camera.width) * camera.height;
+  const size_t lights = lighting.lights;
   if (traced_visibility) {
     if (!maps.frames.empty())
       return make_error(ErrorCode::Internal, "shade_lit takes traced visibility or shadow maps, not both");
-    if (traced_visibility->size() != pixels * stacks.size())
+    if (traced_visibility->size() != pixels * lights)
       return make_error(ErrorCode::Internal, "shade_lit's traced visibility holds " +
                                                  std::to_string(traced_visibility->size()) +
-                                                 " values, not pixels x lights = " + std::to_string(pixels * stacks.size()));
+                                                 " values, not pixels x lights = " + std::to_string(pixels * lights));
     // One storage buffer holds it all (the maps are split into several; this buffer is not).
     if (traced_visibility->size() * sizeof(float) > ctx.info().max_storage_buffer_range)
       return make_error(ErrorCode::LimitExceeded, "traced visibility of " + std::to_string(pixels) + " pixels x " +
-                                                      std::to_string(stacks.size()) +
+                                                      std::to_string(lights) +
                                                       " lights exceeds the device's storage-buffer range");
-  } else if (stacks.size() != maps.frames.size()) {
+  } else if (lights != maps.frames.size()) {
     return make_error(ErrorCode::Internal, "shade_lit needs one shadow map per light");
   }
-
-  // Every stack has the same built levels (one set of build parameters); the shader blends
-  // between them per pixel, so it gets all of those the glossiness range needs and their
-  // blend variances.
-  std::vector<float> variance;
-  std::vector<size_t> built;
-  if (!stacks.empty()) {
-    PEM_TRY(layout, pem_layout(lighting.pems.params.base_width));
-    const std::vector<bool> needed = pem_needed_levels(layout, shading.min_glossiness, shading.max_glossiness);
-    for (size_t k = 0; k < stacks[0].levels.size(); ++k)
-      if (stacks[0].levels[k].built() && k < needed.size() && needed[k]) {
-        built.push_back(k);
-        variance.push_back(float(pem_blend_variance(stacks[0].levels[k].glossiness, stacks[0].levels[k].height)));
-      }
-  }
-  if (!stacks.empty() && built.empty()) return make_error(ErrorCode::Internal, "the PEM stacks have no built level");
-  if (variance.empty()) variance.push_back(0.0f);
-  std::vector<float> texels;
-  std::vector<PemLevelEntry> table;
-  for (const PemStack& stack : stacks)
-    for (size_t k : built) {
-      if (k >= stack.levels.size() || !stack.levels[k].built())
-        return make_error(ErrorCode::Internal, "the PEM stacks differ in their built levels");
-      table.push_back(pack_level(stack.levels[k], texels));
-    }
-  if (texels.empty()) texels.push_back(0.0f);
-  if (table.empty()) table.push_back(PemLevelEntry{});
 
   ShadeLitParams params{};
   params.eye = glm::vec4(glm::vec3(camera.position), 1.0f);
@@ -163,10 +114,10 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
   params.background = {shading.background_colour[0], shading.background_colour[1], shading.background_colour[2]};
   params.background_mode = uint32_t(shading.background);
   params.frame_size = {camera.width, camera.height};
-  params.probe_size = {probe.width, probe.height};
-  params.light_count = uint32_t(stacks.size());
+  params.probe_size = {lighting.probe.width, lighting.probe.height};
+  params.light_count = lighting.lights;
   params.shadow_map_size = maps.size;
-  params.built_levels = uint32_t(built.size());
+  params.built_levels = lighting.built_levels;
   params.mode = shading.inputs == SurfaceInputs::MetallicRoughness ? 0u : 1u;
 
   constexpr uint32_t kBindings = 14 + gpu::kProbeBufferCount;
@@ -177,11 +128,7 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
     target = std::move(buffer);
   }
   PEM_TRY(frame_buffer, upload_light_frames(ctx, maps, shading.depth_bounds));
-  PEM_TRY(pem_texels, gpu::upload_buffer(ctx, std::span<const float>(texels)));
-  PEM_TRY(pem_table, gpu::upload_buffer(ctx, std::span<const PemLevelEntry>(table)));
-  PEM_TRY(variances, gpu::upload_buffer(ctx, std::span<const float>(variance)));
-  PEM_TRY(probe_texels, gpu::upload_probe(ctx, probe));
-  params.floats_per_probe_buffer = probe_texels.floats_per_buffer();
+  params.floats_per_probe_buffer = lighting.probe.floats_per_buffer();
   PEM_TRY(out, gpu::Buffer::create(ctx, pixels * 16));
   const std::vector<float> no_traced(1, 1.0f);
   const bool traced_given = traced_visibility && !traced_visibility->empty();
@@ -208,10 +155,10 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
       batch.batch_lights = std::min(params.light_count - std::min(params.light_count, batch.first_light), per_batch);
       batch.adding = b > 0 ? 1u : 0u;
       batch.traced = traced_visibility ? 1u : 0u;
-      const auto probe_bindings = probe_texels.bindings();
+      const auto probe_bindings = lighting.probe.bindings();
       const std::array<const gpu::Buffer*, kBindings> bindings{
           &targets[0],       &targets[1],       &targets[2],       &targets[3], &targets[4], &targets[5],
-          &depths,           &frame_buffer,     &pem_texels,       &pem_table,  &variances,  &out,
+          &depths,           &frame_buffer,     &lighting.pem_texels, &lighting.pem_table, &lighting.variances, &out,
           probe_bindings[0], probe_bindings[1], probe_bindings[2], probe_bindings[3], &traced,          &bounds};
       recorded = kernel->record(cmd, arena, bindings, gpu::push_bytes(batch), (camera.width + 7) / 8,
                                (camera.height + 7) / 8);

@@ -8,6 +8,7 @@
 #include "core/expected.hpp"
 #include "core/units.hpp"
 #include "frame/camera.hpp"
+#include "frame/device_lighting.hpp"
 #include "frame/gbuffer_pass.hpp"
 #include "frame/shadow_pass.hpp"
 #include "gpu/context.hpp"
@@ -42,6 +43,12 @@ struct ShadingOptions {
 // lights, reference/region_visibility.hpp) and replaces the maps, which must then be empty.
 Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const CameraBasis& camera, const Image& probe,
                           const ProbeLighting& lighting, const ShadowMaps& maps, const ShadingOptions& shading,
+                          const std::vector<float>* traced_visibility = nullptr);
+
+// The same with the probe and the stacks already on the device (upload_lighting with the
+// options' glossiness range), as a session keeps them between frames.
+Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const CameraBasis& camera,
+                          const DeviceLighting& lighting, const ShadowMaps& maps, const ShadingOptions& shading,
                           const std::vector<float>* traced_visibility = nullptr);
 
 }  // namespace pem
