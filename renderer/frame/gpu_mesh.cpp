@@ -59,7 +59,9 @@ Expected<GpuMesh> upload_mesh(gpu::Context& ctx, const Scene& scene) {
   if (scene.indices.empty() || scene.positions.empty())
     return make_error(ErrorCode::InvalidArgument, "the scene has no triangles to upload");
   GpuMesh mesh;
-  constexpr VkBufferUsageFlags vertex = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  // Read by the vertex input alone, never as storage buffers, so a mesh is not bound by the
+  // storage range.
+  constexpr VkBufferUsageFlags vertex = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT;
   PEM_TRY(positions, upload(ctx, scene.positions, vertex));
   PEM_TRY(normals, upload(ctx, scene.normals, vertex));
   PEM_TRY(colors, upload(ctx, scene.colors, vertex));
@@ -69,7 +71,7 @@ Expected<GpuMesh> upload_mesh(gpu::Context& ctx, const Scene& scene) {
                            vertex));
   PEM_TRY(uv0, upload(ctx, scene.uv0, vertex));
   PEM_TRY(uv1, upload(ctx, scene.uv1.empty() ? scene.uv0 : scene.uv1, vertex));
-  PEM_TRY(indices, upload(ctx, scene.indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT));
+  PEM_TRY(indices, upload(ctx, scene.indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT));
   // A scene without materials draws with the default one.
   const std::vector<Material> defaults(scene.materials.empty() ? 1 : 0);
   std::vector<MaterialData> materials;
