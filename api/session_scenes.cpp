@@ -19,9 +19,9 @@ void apply_override(Scene& scene, MaterialOverride override) {
 
 size_t mesh_bytes(const GpuMesh& m) {
   size_t bytes = 0;
-  for (const gpu::Buffer* b : {&m.positions, &m.normals, &m.colors, &m.tangents, &m.uv0, &m.uv1, &m.indices,
-                               &m.materials, &m.textures, &m.texels})
+  for (const gpu::Buffer* b : {&m.positions, &m.normals, &m.colors, &m.tangents, &m.uv0, &m.uv1, &m.indices})
     bytes += size_t(b->size());
+  for (const gpu::Buffer* b : m.material_buffers()) bytes += size_t(b->size());
   return bytes;
 }
 

@@ -12,9 +12,8 @@ layout(location = 3) in vec2 in_uv0;
 layout(location = 4) in vec2 in_uv1;
 layout(location = 5) in vec4 in_tangent;
 
-#include "texture_entry.glsl"
-layout(std430, binding = 1) readonly buffer Textures { TextureEntry textures[]; };
-layout(std430, binding = 2) readonly buffer Texels { uint texels[]; };
+#define TEXTURE_BINDING 1
+#include "texture_buffers.glsl"
 #include "texture_sampling.glsl"
 #include "material_data.glsl"
 layout(std430, binding = 0) readonly buffer Materials { MaterialData materials[]; };

@@ -1,11 +1,11 @@
-// Material textures held in one storage buffer of RGBA8 texels (packed in a uint each),
+// Material textures held in storage buffers of RGBA8 texels (packed in a uint each),
 // sampled by hand: bilinear between texel centres (nearest where the sampler says), no
 // mipmaps, the glTF wrap modes, and sRGB decoded per texel before filtering, as a
 // hardware sRGB format would. glTF UV (0, 0) is the image's top-left corner, row 0.
 //
-// Needs, before inclusion: buffers `texels` (uint[]) and `textures` (TextureEntry[] of
-// shaders/texture_entry.glsl). Flags: bit 0 sRGB, bit 1 nearest, bits 2-3 wrap s,
-// bits 4-5 wrap t (0 repeat, 1 clamp, 2 mirrored repeat).
+// Needs, before inclusion, shaders/texture_buffers.glsl (the table and the texels).
+// Flags: bit 0 sRGB, bit 1 nearest, bits 2-3 wrap s, bits 4-5 wrap t (0 repeat, 1 clamp,
+// 2 mirrored repeat).
 
 float srgb_to_linear(float c) {
   return c <= 0.04045 ? c / 12.92 : pow((c + 0.055) / 1.055, 2.4);
@@ -26,7 +26,7 @@ vec4 fetch_texel(TextureEntry t, int x, int y) {
   int w = int(t.width), h = int(t.height);
   x = wrap_texel(x, w, (flags >> 2) & 3u);
   y = wrap_texel(y, h, (flags >> 4) & 3u);
-  vec4 c = unpackUnorm4x8(texels[t.texel_offset + uint(y * w + x)]);
+  vec4 c = unpackUnorm4x8(packed_texel(t.texel_offset + uint(y) * t.width + uint(x)));
   if ((flags & 1u) != 0u) c.rgb = vec3(srgb_to_linear(c.r), srgb_to_linear(c.g), srgb_to_linear(c.b));
   return c;
 }

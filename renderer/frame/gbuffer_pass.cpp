@@ -32,7 +32,7 @@ Expected<GBufferPass> GBufferPass::create(gpu::Context& ctx) {
   desc.color_formats.assign(6, VK_FORMAT_R32G32B32A32_SFLOAT);
   desc.depth_format = VK_FORMAT_D32_SFLOAT;
   desc.push_constant_bytes = sizeof(GBufferParams);
-  desc.storage_buffers = 3;
+  desc.storage_buffers = kMaterialBufferCount;
   GBufferPass pass;
   pass.ctx_ = &ctx;
   PEM_TRY(pipeline, gpu::RasterPipeline::create(ctx, desc));
@@ -60,10 +60,10 @@ Expected<GBuffer> GBufferPass::render(const GpuMesh& mesh, const CameraBasis& ca
     draws.push_back({mesh.primitives[i].first_index, mesh.primitives[i].index_count,
                      gpu::push_bytes(params[i])});
   }
-  PEM_TRY(arena, gpu::DescriptorArena::create(*ctx_, 1, 3));
+  PEM_TRY(arena, gpu::DescriptorArena::create(*ctx_, 1, kMaterialBufferCount));
   const std::array<const gpu::Buffer*, 6> vertex{&mesh.positions, &mesh.normals, &mesh.colors,
                                                  &mesh.uv0,       &mesh.uv1,     &mesh.tangents};
-  const std::array<const gpu::Buffer*, 3> storage{&mesh.materials, &mesh.textures, &mesh.texels};
+  const auto storage = mesh.material_buffers();
   const float clear[4] = {0, 0, 0, 0};
   Status recorded = ok_status();
   PEM_CHECK(ctx_->submit_and_wait([&](VkCommandBuffer cmd) {

@@ -9,8 +9,17 @@
 
 namespace pem {
 
-// One texture of the table: where its RGBA8 texels start in the texel buffer, its size,
-// and its sampling flags (shaders/texture_sampling.glsl).
+// The head of the texture table, before its entries: how every texture's texels, one
+// after another, are spread over the texel buffers (texel i is in buffer
+// i / texels_per_buffer). std430 puts the first entry at offset 4, right after it.
+struct TexelSplit {
+  uint32_t texels_per_buffer;
+};
+static_assert(sizeof(TexelSplit) == 4);
+static_assert(offsetof(TexelSplit, texels_per_buffer) == 0);
+
+// One texture of the table: where its RGBA8 texels start among all textures' texels, its
+// size, and its sampling flags (shaders/texture_sampling.glsl).
 struct TextureEntry {
   uint32_t texel_offset;
   uint32_t width;

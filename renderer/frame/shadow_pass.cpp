@@ -88,9 +88,10 @@ Expected<ShadowMaps> render_shadow_maps(gpu::Context& ctx, const GpuMesh& mesh,
     desc.fragment_spirv = shadow_frag;
     desc.vertex_attributes = {VK_FORMAT_R32G32B32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32_SFLOAT,
                               VK_FORMAT_R32G32_SFLOAT};
-    desc.storage_buffers = 3;
+    desc.storage_buffers = kMaterialBufferCount;
     vertex = {&mesh.positions, &mesh.colors, &mesh.uv0, &mesh.uv1};
-    storage = {&mesh.materials, &mesh.textures, &mesh.texels};
+    const auto bound = mesh.material_buffers();
+    storage.assign(bound.begin(), bound.end());
   } else {
     desc.vertex_spirv = shadow_depth_vert;
     desc.vertex_attributes = {VK_FORMAT_R32G32B32_SFLOAT};
@@ -99,7 +100,7 @@ Expected<ShadowMaps> render_shadow_maps(gpu::Context& ctx, const GpuMesh& mesh,
   PEM_TRY(targets, pipeline.make_targets(size, size));
   // One descriptor set per map: a pool holds no more sets than it was made for.
   const uint32_t sets = uint32_t(toward_light.size());
-  PEM_TRY(arena, gpu::DescriptorArena::create(ctx, sets, 3 * sets));
+  PEM_TRY(arena, gpu::DescriptorArena::create(ctx, sets, kMaterialBufferCount * sets));
 
   // Several maps per submission, as many as keep one submission near kTrianglesPerSubmit.
   const uint64_t triangles = std::max<uint64_t>(mesh_triangles(mesh), 1);
