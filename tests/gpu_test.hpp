@@ -27,4 +27,20 @@ class GpuTest : public ::testing::Test {
   std::optional<gpu::ValidationScope> scope_;
 };
 
+// GPU tests that also need a context whose storage range is capped
+// (ContextOptions::max_storage_buffer_range), so the paths that split data over several
+// buffers run on small inputs. A suite opens it in its SetUpTestSuite with open_capped;
+// its validation messages fail the test as the shared context's do.
+class CappedGpuTest : public GpuTest {
+ protected:
+  static void open_capped(VkDeviceSize range);
+  static void TearDownTestSuite() { capped_.reset(); }
+  void SetUp() override;
+  void TearDown() override;
+  gpu::Context& capped() { return *capped_; }
+
+ private:
+  static inline std::unique_ptr<gpu::Context> capped_;
+};
+
 }  // namespace pem::testing

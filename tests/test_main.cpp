@@ -45,6 +45,26 @@ void GpuTest::TearDown() {
   for (const auto& m : messages) ADD_FAILURE() << "Vulkan validation " << m.severity << ": " << m.text;
 }
 
+void CappedGpuTest::open_capped(VkDeviceSize range) {
+  auto options = gpu::context_options_from_environment();
+  options.max_storage_buffer_range = range;
+  auto ctx = gpu::Context::create(options);
+  if (ctx.ok()) capped_ = std::move(ctx).value();
+}
+
+void CappedGpuTest::SetUp() {
+  GpuTest::SetUp();
+  ASSERT_NE(capped_, nullptr) << "no capped Vulkan context";
+  capped_->take_validation_messages();
+}
+
+void CappedGpuTest::TearDown() {
+  GpuTest::TearDown();
+  if (!capped_) return;
+  for (const auto& m : capped_->take_validation_messages())
+    ADD_FAILURE() << "Vulkan validation (capped context) " << m.severity << ": " << m.text;
+}
+
 }  // namespace pem::testing
 
 int main(int argc, char** argv) {

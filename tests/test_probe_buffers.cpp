@@ -3,7 +3,6 @@
 // a capped storage range splits a small probe the way a large one is split on lavapipe.
 #include <algorithm>
 #include <cmath>
-#include <memory>
 
 #include <gtest/gtest.h>
 
@@ -16,8 +15,6 @@
 #include "test_inputs.hpp"
 
 namespace {
-
-using pem::testing::GpuTest;
 
 double largest_difference(const pem::PemSet& a, const pem::PemSet& b) {
   double worst = 0.0;
@@ -37,27 +34,9 @@ double largest_difference(const pem::PemSet& a, const pem::PemSet& b) {
 constexpr VkDeviceSize kCappedRange = 400000;
 constexpr uint32_t kRows = 65;
 
-class SplitProbeTest : public GpuTest {
+class SplitProbeTest : public pem::testing::CappedGpuTest {
  protected:
-  static void SetUpTestSuite() {
-    auto options = pem::gpu::context_options_from_environment();
-    options.max_storage_buffer_range = kCappedRange;
-    auto ctx = pem::gpu::Context::create(options);
-    if (ctx.ok()) capped_ = std::move(ctx).value();
-  }
-  static void TearDownTestSuite() { capped_.reset(); }
-  void SetUp() override {
-    GpuTest::SetUp();
-    ASSERT_NE(capped_, nullptr);
-    capped_->take_validation_messages();
-  }
-  void TearDown() override {
-    GpuTest::TearDown();
-    if (!capped_) return;
-    for (const auto& m : capped_->take_validation_messages())
-      ADD_FAILURE() << "Vulkan validation (capped context) " << m.severity << ": " << m.text;
-  }
-  pem::gpu::Context& capped() { return *capped_; }
+  static void SetUpTestSuite() { open_capped(kCappedRange); }
 
   // The largest relative difference between the stacks built from the split probe and from
   // the probe in one buffer.
@@ -85,9 +64,6 @@ class SplitProbeTest : public GpuTest {
     }
     return p;
   }
-
- private:
-  static inline std::unique_ptr<pem::gpu::Context> capped_;
 };
 
 TEST_F(SplitProbeTest, AProbeOverTheStorageRangeIsSplitIntoWholeRows) {
