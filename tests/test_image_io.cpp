@@ -254,6 +254,23 @@ TEST(ImageMemory, EveryTruncationOfAnExrIsAnError) {
   }
 }
 
+// Found by fuzz_probe: a few hundred bytes declaring a 1.7 GB attribute cost the decoder
+// seconds and gigabytes before it failed.
+TEST(ImageMemory, AnExrAttributeDeclaringMoreBytesThanTheFileHoldsIsRefusedNamingIt) {
+  auto bytes = pem::encode_image(awkward_floats(), {});
+  ASSERT_TRUE(bytes.ok());
+  std::vector<uint8_t> file(bytes->begin(), bytes->begin() + 8);
+  const char attribute[] = "cree\0string";  // name and type, each null-terminated
+  file.insert(file.end(), attribute, attribute + sizeof(attribute));
+  for (const int b : {0x00, 0x00, 0x58, 0x69}) file.push_back(uint8_t(b));  // 1767374848, little-endian
+  file.insert(file.end(), bytes->begin() + 8, bytes->end());
+  auto probe = pem::read_probe_memory(file, "exr");
+  ASSERT_FALSE(probe.ok());
+  EXPECT_EQ(probe.error().code, ErrorCode::InvalidArgument);
+  EXPECT_NE(probe.error().message.find("attribute 'cree' declares 1767374848 bytes"), std::string::npos)
+      << probe.error().message;
+}
+
 TEST(ImageMemory, CorruptExrPixelDataIsAnErrorWithTheDecodersMessage) {
   Image image = Image::make(64, 32, 3);
   for (size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = float(i % 97) * 0.37f;

@@ -182,6 +182,8 @@ def probes(c):
         window = (0, 0, w - 1, h - 1)
         c.add("declared-%dx%d.exr" % (w, h), exr(16, 8, data_window=window), "probe",
               "OpenEXR data window declares %d x %d" % (w, h))
+    oversized = good_exr[:8] + b"cree\0string\0" + struct.pack("<i", 1767337472) + good_exr[8:]
+    c.add("attribute-larger-than-file.exr", oversized, "probe", "OpenEXR header attribute declaring 1.7 GB in a small file")
     c.add("negative-window.exr", exr(16, 8, data_window=(10, 10, 0, 0)), "probe", "OpenEXR data window with max < min")
     c.add("huge-negative-window.exr", exr(16, 8, data_window=(-2**31, -2**31, 2**31 - 1, 2**31 - 1)), "probe",
           "OpenEXR data window spanning the whole int range")
