@@ -1,6 +1,7 @@
-// The tracer's glTF BRDF (reference/gltf_brdf.hpp, brdf_estimator.hpp), checked against
-// things other than itself: an independent quadrature of the closed form, Karis's published
-// split-sum DFG fit, energy conservation, reciprocity, the mirror limit.
+// The tracer's glTF BRDF (reference/gltf_brdf.hpp, brdf_estimator.hpp) against its own
+// closed form: an independent quadrature of it, its integral by hand at roughness 1,
+// reciprocity, the mirror limit. test_gltf_brdf_tables.cpp checks it against other
+// renderers' published albedos.
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -8,23 +9,20 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
-#include "brdf_estimator.hpp"
-#include "embree_scene.hpp"
-#include "env_sampler.hpp"
 #include "gltf_brdf.hpp"
 #include "random.hpp"
+#include "test_furnace.hpp"
 #include "test_inputs.hpp"
-#include "test_scenes.hpp"
 
 namespace {
 
 using pem::Direction;
 using pem::reference::GltfSurface;
+using pem::testing::Furnace;
+using pem::testing::metal;
+using pem::testing::view_at;
 
 constexpr double kPi = std::numbers::pi;
-
-// The view at n·v = mu in the x-z plane, n = +Z.
-Direction view_at(double mu) { return {std::sqrt(std::max(0.0, 1.0 - mu * mu)), 0.0, mu}; }
 
 // ∫ f cos over the hemisphere by a midpoint sum in (cos θ, φ), fine enough for α ≥ 0.2.
 glm::dvec3 albedo_by_quadrature(const GltfSurface& s, const Direction& v) {
@@ -39,33 +37,6 @@ glm::dvec3 albedo_by_quadrature(const GltfSurface& s, const Direction& v) {
   }
   return sum * (2.0 * kPi / (double(nt) * np));
 }
-
-// A point at the origin facing +Z under a uniform probe of radiance 1; the only geometry
-// is a small quad far below it, out of the upper hemisphere.
-struct Furnace {
-  pem::Image probe = pem::Image::make(64, 32, 3, 1.0f);
-  pem::Scene scene;
-  pem::reference::EmbreeScene geometry;
-  pem::reference::EnvironmentSampler env;
-  pem::reference::SurfacePoint point;
-  Furnace(const pem::Image& p)
-      : probe(p), scene(make_scene()), geometry(std::move(*pem::reference::EmbreeScene::build(scene, false))),
-        env(pem::reference::make_environment_sampler(probe, pem::Degrees{0.0})) {
-    point.position = glm::dvec3(0.0);
-    point.normal = {0, 0, 1};
-  }
-  static pem::Scene make_scene() {
-    pem::Scene s;
-    pem::testing::add_quad(s, {-1, -1, -100}, {1, -1, -100}, {1, 1, -100}, {-1, 1, -100}, {0, 0, 1});
-    return pem::testing::finish_scene(s);
-  }
-  glm::dvec3 integral(const GltfSurface& s, const Direction& v, uint32_t samples, uint64_t seed = 3) const {
-    pem::reference::Pcg32 rng(seed, 0, 0);
-    return pem::reference::brdf_integral({&geometry, &env}, point, s, v, samples, rng);
-  }
-};
-
-GltfSurface metal(double roughness) { return GltfSurface{glm::dvec3(1.0), 1.0, roughness, {0, 0, 1}}; }
 
 TEST(GltfBrdf, IsReciprocal) {
   pem::reference::Pcg32 rng(5, 0, 0);
