@@ -1,6 +1,8 @@
 #pragma once
 // Small scenes built in code, one white material, for the tests that need geometry.
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -18,6 +20,25 @@ inline void add_quad(Scene& s, glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 
     s.normals.push_back(n);
   }
   for (uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) s.indices.push_back(base + i);
+}
+
+// Appends a UV sphere with exact normals: `rings` from +Y down, `segments` around.
+inline void add_sphere(Scene& s, glm::vec3 centre, float radius, uint32_t rings = 32, uint32_t segments = 64) {
+  const auto base = uint32_t(s.positions.size());
+  for (uint32_t r = 0; r <= rings; ++r)
+    for (uint32_t k = 0; k <= segments; ++k) {
+      const double theta = std::numbers::pi * r / rings, phi = 2 * std::numbers::pi * k / segments;
+      const glm::vec3 n(float(std::sin(theta) * std::cos(phi)), float(std::cos(theta)),
+                        float(-std::sin(theta) * std::sin(phi)));
+      s.positions.push_back(centre + radius * n);
+      s.normals.push_back(n);
+    }
+  for (uint32_t r = 0; r < rings; ++r)
+    for (uint32_t k = 0; k < segments; ++k) {
+      const uint32_t i = base + r * (segments + 1) + k, j = i + segments + 1;  // j: one ring lower
+      // Counter-clockwise seen from outside (the tracer takes the winding for the front).
+      for (uint32_t v : {i, j, i + 1, i + 1, j, j + 1}) s.indices.push_back(v);
+    }
 }
 
 // The attributes a scene of positions, normals and indices still lacks: white vertex
