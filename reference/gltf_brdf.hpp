@@ -18,7 +18,8 @@ struct GltfSurface {
   Direction normal{0.0, 0.0, 1.0};   // the shading normal (normal map applied)
 };
 
-// α below which the GGX lobe is treated as a mirror (a delta the estimator handles apart).
+// The least α: below roughness 0.01 the lobe stays this wide, about 1e-4 rad, which reads a
+// probe as its mirror direction does; the estimator samples it like any other lobe.
 inline constexpr double kGgxMirrorAlpha = 1e-4;
 
 // f(v, l) · max(n·l, 0) per RGB channel; v and l point away from the surface. 0 where
