@@ -249,11 +249,12 @@ Expected<RenderResult> render_on_device(RenderSession& session, const RenderRequ
 
   const uint32_t map_size = request_shadow_map_size(request);
   const std::string shadow_key = kept_key + "/rotation=" + std::to_string(request.probe_rotation_deg) + "/" +
-                                 scene_id + "/size=" + std::to_string(map_size) + "/inputs=" + std::to_string(int(inputs));
+                                 scene_id + "/size=" + std::to_string(map_size) + "/inputs=" + std::to_string(int(inputs)) +
+                                 (session.uses_depth_bounds() ? "/bounds" : "");
   PEM_TRY(maps, session.shadows().get_or_build(shadow_key, [&]() -> Expected<std::pair<std::shared_ptr<const ShadowMaps>, size_t>> {
     std::vector<glm::dvec3> toward;
     for (const Light& l : lighting.lights.lights) toward.push_back(world_direction(l.direction, shading.rotation));
-    PEM_TRY(rendered, render_shadow_maps(ctx, mesh, toward, map_size, inputs));
+    PEM_TRY(rendered, render_shadow_maps(ctx, mesh, toward, map_size, inputs, session.uses_depth_bounds()));
     rendered.spread = radiance_weighted_spreads(probe_image, lighting.lights.lights);
     size_t bytes = 0;
     for (const gpu::Buffer& b : rendered.depths) bytes += size_t(b.size());

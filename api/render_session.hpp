@@ -42,9 +42,11 @@ struct SessionOptions {
   // Build every glossiness level of a probe's stacks, not only those the frame's materials
   // reach, so that one build serves every scene lit by that probe (batches of many scenes).
   bool every_pem_level = false;
-  // Shadow filtering skips receivers the maps' min/max depths decide (frame/depth_bounds.hpp);
-  // false filters every receiver: the same frames, for measuring what the skipping saves.
-  bool depth_bounds = true;
+  // Shadow maps with depth pyramids, and shading that skips the receivers they decide
+  // (frame/depth_bounds.hpp): the same frames. Off by default: on lavapipe the pyramid's
+  // test costs about what the taps it saves do, and most receivers of curved scenes stay
+  // undecided (docs/performance.md); bench_render --depth-bounds measures it.
+  bool depth_bounds = false;
 };
 
 // A scene as imported (material override applied) and uploaded.

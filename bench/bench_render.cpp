@@ -3,9 +3,9 @@
 // the stacks, the scene and the shadow maps (api/render_session.hpp). docs/performance.md.
 // Not a test: run by hand.
 //
-//   bench_render [--views N] [--size S] [--quality Q] [--no-depth-bounds]
-// --no-depth-bounds: every receiver pays for the shadow filter (what the min/max depth
-// pyramids save).
+//   bench_render [--views N] [--size S] [--quality Q] [--depth-bounds]
+// --depth-bounds: shadow maps with depth pyramids, and shading that skips the receivers
+// they decide (SessionOptions::depth_bounds).
 // Scenes: the built-in default, and the shared helmet (metallic-roughness, textures)
 // when ../shared is beside the repository.
 #include <algorithm>
@@ -57,9 +57,9 @@ int main(int argc, char** argv) {
     if (a == "--views" && i + 1 < argc) views = uint32_t(std::stoul(argv[++i]));
     else if (a == "--size" && i + 1 < argc) size = uint32_t(std::stoul(argv[++i]));
     else if (a == "--quality" && i + 1 < argc) quality = argv[++i];
-    else if (a == "--no-depth-bounds") options.depth_bounds = false;
+    else if (a == "--depth-bounds") options.depth_bounds = true;
     else {
-      std::fprintf(stderr, "usage: bench_render [--views N] [--size S] [--quality draft|balanced|high] [--no-depth-bounds]\n");
+      std::fprintf(stderr, "usage: bench_render [--views N] [--size S] [--quality draft|balanced|high] [--depth-bounds]\n");
       return 2;
     }
   }
@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
     cases.push_back({"DamagedHelmet, venice.hdr", (shared / "scenes/DamagedHelmet/glTF/DamagedHelmet.gltf").string(),
                      (shared / "probes/venice.hdr").string(), {{2.68, 1.70, 3.64}, {0.0, 0.0, -0.19}, {0, 1, 0}, 40}});
   std::printf("device: %s; %u x %u, quality %s, %u views each%s\n", (*ctx)->info().name.c_str(), size, size,
-              quality.c_str(), views, options.depth_bounds ? "" : ", no depth bounds");
+              quality.c_str(), views, options.depth_bounds ? ", depth bounds" : "");
   std::printf("| scene | cold first view (s) | warm further view (s, mean) | cold / warm |\n|---|---|---|---|\n");
   for (const Case& c : cases) {
     auto session = pem::api::RenderSession::create(**ctx, options);

@@ -58,6 +58,23 @@ TEST_F(GpuTest, SessionFrameEqualsAFreshRenderOfTheSameRequest) {
   EXPECT_EQ(cached->frame.pixels, fresh->frame.pixels);
 }
 
+// Depth pyramids only spare the filter where it would agree: the same frames, both inputs.
+TEST_F(GpuTest, ASessionWithDepthPyramidsRendersTheSameFrames) {
+  pem::api::SessionOptions bounds;
+  bounds.depth_bounds = true;
+  auto plain = pem::api::RenderSession::create(gpu());
+  auto pyramids = pem::api::RenderSession::create(gpu(), bounds);
+  ASSERT_TRUE(plain.ok() && pyramids.ok());
+  for (auto override : {pem::api::MaterialOverride::None, pem::api::MaterialOverride::Lambert}) {
+    auto request = view(0.0);
+    request.material_override = override;
+    const auto a = pem::api::render(**plain, request);
+    const auto b = pem::api::render(**pyramids, request);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_EQ(a->frame.pixels, b->frame.pixels);
+  }
+}
+
 // More levels only add levels no material reaches: the frame is the same, bit for bit,
 // and one build serves materials of every glossiness.
 TEST_F(GpuTest, ASessionBuildingEveryPemLevelRendersTheSameFramesFromOneBuild) {

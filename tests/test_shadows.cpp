@@ -153,7 +153,7 @@ pem::ShadowMaps maps_of(pem::gpu::Context& ctx, const pem::Scene& scene, const s
                         pem::SurfaceInputs inputs, uint32_t size = 64) {
   auto mesh = pem::upload_mesh(ctx, scene);
   EXPECT_TRUE(mesh.ok()) << mesh.error().message;
-  auto maps = pem::render_shadow_maps(ctx, *mesh, toward, size, inputs);
+  auto maps = pem::render_shadow_maps(ctx, *mesh, toward, size, inputs, /*depth_bounds=*/true);
   EXPECT_TRUE(maps.ok()) << maps.error().message;
   return std::move(*maps);
 }
@@ -279,7 +279,7 @@ TEST_F(GpuTest, SoftShadowsShadedWithDepthBoundsEqualTheFilterAtEveryReceiver) {
   for (const pem::SurfaceInputs inputs : {pem::SurfaceInputs::BaseColour, pem::SurfaceInputs::MetallicRoughness}) {
     auto gbuffer = pass->render(*mesh, *basis, inputs);
     ASSERT_TRUE(gbuffer.ok()) << gbuffer.error().message;
-    auto maps = pem::render_shadow_maps(ctx, *mesh, toward, 256, inputs);
+    auto maps = pem::render_shadow_maps(ctx, *mesh, toward, 256, inputs, /*depth_bounds=*/true);
     ASSERT_TRUE(maps.ok()) << maps.error().message;
     maps->spread = pem::radiance_weighted_spreads(probe, lighting->lights.lights);
     pem::ShadingOptions shading;

@@ -30,8 +30,9 @@ struct ShadingOptions {
   // build for every scene) cost a frame no more than stacks built for it.
   double min_glossiness = 0.0;
   double max_glossiness = 1.0;
-  // Receivers whose whole filter footprint the maps' min/max depths decide skip the
-  // filter (frame/depth_bounds.hpp); false filters every one, the same frame, slower.
+  // Receivers whose whole filter footprint the maps' depth pyramids decide skip the filter
+  // (frame/depth_bounds.hpp), where the maps have pyramids; false filters every one. The
+  // frame is the same.
   bool depth_bounds = true;
 };
 

@@ -57,7 +57,7 @@ ShadowFrame fit_shadow_frame(const Bounds& bounds, const glm::dvec3& toward_ligh
 
 Expected<ShadowMaps> render_shadow_maps(gpu::Context& ctx, const GpuMesh& mesh,
                                         const std::vector<glm::dvec3>& toward_light, uint32_t size,
-                                        SurfaceInputs inputs) {
+                                        SurfaceInputs inputs, bool depth_bounds) {
   ShadowMaps maps;
   maps.size = size;
   const VkDeviceSize map_bytes = VkDeviceSize(size) * size * sizeof(float);
@@ -140,6 +140,7 @@ Expected<ShadowMaps> render_shadow_maps(gpu::Context& ctx, const GpuMesh& mesh,
     }));
     PEM_CHECK(recorded);
   }
+  if (!depth_bounds) return maps;
   PEM_TRY(bounds, build_depth_bounds(ctx, maps.depths, toward_light.size(), maps.maps_per_buffer, size));
   maps.bounds = std::move(bounds);
   return maps;

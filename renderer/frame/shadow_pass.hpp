@@ -36,14 +36,15 @@ struct ShadowMaps {
   // each, so no buffer exceeds the device's storage-buffer range.
   std::vector<gpu::Buffer> depths;
   uint32_t maps_per_buffer = 1;
-  // Beside each buffer of maps, their min/max depth pyramids (frame/depth_bounds.hpp).
+  // Beside each buffer of maps, their depth pyramids (frame/depth_bounds.hpp), if made.
   std::vector<gpu::Buffer> bounds;
 };
 
 // Renders one map per entry of `toward_light`. With the metallic-roughness inputs, alpha
-// cut-outs cast no shadow (the overrides make every surface opaque).
+// cut-outs cast no shadow (the overrides make every surface opaque). depth_bounds: the
+// maps' depth pyramids too, for shading that skips the receivers they decide.
 Expected<ShadowMaps> render_shadow_maps(gpu::Context& ctx, const GpuMesh& mesh,
                                         const std::vector<glm::dvec3>& toward_light, uint32_t size,
-                                        SurfaceInputs inputs = SurfaceInputs::BaseColour);
+                                        SurfaceInputs inputs = SurfaceInputs::BaseColour, bool depth_bounds = false);
 
 }  // namespace pem
