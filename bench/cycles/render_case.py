@@ -16,8 +16,13 @@ import sys
 import time
 
 import bpy
-import numpy as np
 from mathutils import Matrix, Vector
+
+try:
+    import numpy as np  # the glTF importer needs it too
+except ImportError:
+    sys.exit(f"render_case: no numpy in Blender's Python ({sys.prefix}): Debian's blender takes "
+             "its Python from the first python3.11 on PATH; put /usr/bin first (python3-numpy)")
 
 # Debian 12's numpy (1.24) no longer has np.bool, which the glTF importer of Debian's
 # blender 3.4.1 still uses for smooth-shading flags.

@@ -12,8 +12,14 @@ then the error of each against the case's 2048-sample reference image
 (`pemrender diff --mask-alpha --json`: relRMSE over the covered pixels, mean FLIP).
 Prints a Markdown table and writes one JSON line per case to --json.
 
+--noise checks the Cycles side: a second render of each case with another seed (not
+timed) gives the noise of one SAMPLES-sample image, n = relRMSE(a, b)/sqrt(2). Rendered
+under the conventions, Cycles' error e against the reference is that noise and the
+reference's own (r): the bias left, sqrt(max(0, e^2 - n^2 - r^2)), should be a fraction
+of n; a wrong probe orientation, camera or material gives tens of percent.
+
     bench/cycles/run_comparison.py [--samples 64] [--quality balanced] [--cases NAME ...]
-        [--mirror] [--pemrender build/cli/pemrender] [--blender blender] [--shared ../shared]
+        [--mirror] [--noise] [--pemrender build/cli/pemrender] [--blender blender] [--shared ../shared]
         [--work DIR] [--json rows.jsonl]
 
 Needs Blender (Debian 12: `apt-get install blender`, 3.4.1, the reference's version; not
@@ -22,6 +28,7 @@ shared folder with reference/ and assets/. Python 3 standard library only.
 """
 import argparse
 import json
+import math
 import os
 import shutil
 import struct
@@ -66,9 +73,9 @@ def triangles(path):
     return total
 
 
-def timed(cmd, cwd=None):
+def timed(cmd, cwd=None, env=None):
     start = time.perf_counter()
-    run = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
+    run = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True)
     seconds = time.perf_counter() - start
     if run.returncode != 0:
         fail(f"{' '.join(cmd)} exited {run.returncode}:\n{(run.stdout + run.stderr)[-3000:]}")
@@ -84,6 +91,17 @@ def error(pemrender, test, reference):
     except (ValueError, KeyError):
         fail(f"pemrender diff {test} {reference} gave no report:\n{run.stderr[-2000:]}")
     return metrics["rel_rmse"], metrics["hdr_flip"]["mean"]
+
+
+def cycles(args, case_path, out, seed=None):
+    # Debian's Blender embeds the system Python, whose prefix it takes from the first
+    # python3.11 on PATH: a pyenv or virtualenv Python first there (maybe the one running
+    # this script) would hide Debian's numpy, which the glTF importer needs. Blender's own
+    # folder goes first.
+    env = dict(os.environ, PATH=os.path.dirname(args.blender) + os.pathsep + os.environ.get("PATH", ""))
+    return timed([args.blender, "-b", "--factory-startup", "-noaudio", "--python-exit-code", "1",
+                  "-P", os.path.join(HERE, "render_case.py"), "--", case_path, out, str(args.samples)]
+                 + ([str(seed)] if seed is not None else []), env=env)
 
 
 def cycles_stages(output):
@@ -107,11 +125,17 @@ def compare(case_path, args, work):
     # The request's paths are relative to the shared folder, so pemrender runs there.
     pem_s, _ = timed([args.pemrender, "render", "--request", request, "--quality", args.quality,
                       "-o", pem_out], cwd=args.shared)
-    cyc_s, cyc_log = timed([args.blender, "-b", "--factory-startup", "-noaudio",
-                            "--python-exit-code", "1", "-P", os.path.join(HERE, "render_case.py"),
-                            "--", case_path, cyc_out, str(args.samples)])
+    cyc_s, cyc_log = cycles(args, case_path, cyc_out)
     pem_err, pem_flip = error(args.pemrender, pem_out, reference)
     cyc_err, cyc_flip = error(args.pemrender, cyc_out, reference)
+    checked = {}
+    if args.noise:
+        other = os.path.join(work, f"{name}.cycles{args.samples}.seed1.exr")
+        cycles(args, case_path, other, seed=1)
+        noise = error(args.pemrender, other, cyc_out)[0] / math.sqrt(2)
+        ref_noise = case["reference"]["noise_rel_rms"]
+        checked = {"cycles_noise_rel_rms": noise,
+                   "cycles_bias": math.sqrt(max(0.0, cyc_err ** 2 - noise ** 2 - ref_noise ** 2))}
     return {
         "case": name, "override": case["material_override"],
         "triangles": triangles(os.path.join(args.shared, case["scene"])),
@@ -123,7 +147,17 @@ def compare(case_path, args, work):
         "reference_noise_rel_rms": case["reference"]["noise_rel_rms"],
         "ahead_time": "pemrender" if pem_s < cyc_s else "Cycles",
         "ahead_error": "pemrender" if pem_err < cyc_err else "Cycles",
-    }
+    } | checked
+
+
+def noise_table(rows, samples):
+    lines = [f"| case | Cycles-{samples} relRMSE | its noise (two seeds) | reference noise | bias left |",
+             "|" + "---|" * 5]
+    for r in rows:
+        lines.append(f"| {r['case']} | {100 * r['cycles_rel_rmse']:.2f} % | "
+                     f"{100 * r['cycles_noise_rel_rms']:.2f} % | {100 * r['reference_noise_rel_rms']:.2f} % | "
+                     f"{100 * r['cycles_bias']:.2f} % |")
+    return "\n".join(lines)
 
 
 def table(rows, samples):
@@ -143,6 +177,8 @@ def main():
     p.add_argument("--quality", default="balanced", help="pemrender preset (balanced)")
     p.add_argument("--cases", nargs="+", metavar="NAME", help="a subset of the cases, by name")
     p.add_argument("--mirror", action="store_true", help="also the mirror case, as its own table")
+    p.add_argument("--noise", action="store_true",
+                   help="also render Cycles with a second seed: its noise and the bias left")
     p.add_argument("--pemrender", default=os.path.join(REPO, "build", "cli", "pemrender"))
     p.add_argument("--blender", default="blender")
     p.add_argument("--shared", default=os.path.join(os.path.dirname(REPO), "shared"),
@@ -189,6 +225,9 @@ def main():
             print(f"\n{title} cases, {part[0]['width']}x{part[0]['height']}, pemrender --quality "
                   f"{args.quality}, Cycles {args.samples} spp; images in {work}\n")
             print(table(part, args.samples))
+    if args.noise:
+        print(f"\nCycles-{args.samples} against the references: its error, its own noise, and the bias left\n")
+        print(noise_table(rows, args.samples))
     if args.json:
         with open(args.json, "w") as f:
             f.writelines(json.dumps(r) + "\n" for r in rows)
