@@ -16,7 +16,8 @@ Prints a Markdown table and writes one JSON line per case to --json.
 timed) gives the noise of one SAMPLES-sample image, n = relRMSE(a, b)/sqrt(2). Rendered
 under the conventions, Cycles' error e against the reference is that noise and the
 reference's own (r): the bias left, sqrt(max(0, e^2 - n^2 - r^2)), should be a fraction
-of n; a wrong probe orientation, camera or material gives tens of percent.
+of n (it resolves about 1 %: diff takes n over the first image's coverage, e over the
+reference's); a wrong probe orientation, camera or material gives tens of percent.
 
     bench/cycles/run_comparison.py [--samples 64] [--quality balanced] [--cases NAME ...]
         [--mirror] [--noise] [--pemrender build/cli/pemrender] [--blender blender] [--shared ../shared]
