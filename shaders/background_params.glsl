@@ -7,5 +7,6 @@ struct BackgroundParams {
   uvec2 frame_size;
   uvec2 probe_size;
   vec2 rotation;  // cos R, sin R of the probe's rotation
+  uint first_row;  // the frame row this dispatch's band of the frame starts at
 };
 layout(push_constant) uniform BackgroundPush { BackgroundParams params; };

@@ -37,7 +37,7 @@ layout(std430, binding = 10) readonly buffer LevelVariance { float level_varianc
 layout(std430, binding = 11) buffer Frame { vec4 frame[]; };
 #define PROBE_BINDING 12
 #include "probe_buffers.glsl"
-// VIS_i traced per pixel and light (pixel-major), used where params.traced = 1.
+// VIS_i traced per pixel and light (pixel-major, the whole frame), used where flags has traced.
 layout(std430, binding = 16) readonly buffer TracedVisibility { float traced_visibility[]; };
 // The depth pyramids of this dispatch's maps (renderer/frame/depth_bounds.hpp).
 layout(std430, binding = 17) readonly buffer DepthBounds { DepthPlane bounds[]; };
@@ -340,7 +340,7 @@ float visibility(uint light, vec3 p, vec3 n, vec3 shading) {
 
 // VIS_i from the traced buffer where the dispatch has one, else from the light's map.
 float light_visibility(uint light, uint pixel, vec3 p, vec3 n, vec3 shading) {
-  if (params.traced == 1u) return traced_visibility[pixel * params.light_count + light];
+  if ((params.flags & 2u) != 0u) return traced_visibility[pixel * params.light_count + light];
   return visibility(light, p, n, shading);
 }
 
@@ -355,11 +355,13 @@ float lobe_above_surface(vec3 face_normal, vec3 axis, float variance) {
 }
 
 void main() {
-  uvec2 pixel = gl_GlobalInvocationID.xy;
+  uvec2 local = gl_GlobalInvocationID.xy;
+  uvec2 pixel = local + uvec2(0u, params.first_row);
   if (pixel.x >= params.frame_size.x || pixel.y >= params.frame_size.y) return;
-  uint i = pixel.y * params.frame_size.x + pixel.x;
+  uint i = local.y * params.frame_size.x + local.x;        // in this band's buffers
+  uint frame_pixel = pixel.y * params.frame_size.x + pixel.x;
   vec4 p = position[i];
-  bool adding = params.adding == 1u;
+  bool adding = (params.flags & 1u) != 0u;
   if (adding && (p.w == 0.0 || surface[i].z != 0.0 || (params.mode == 1u && params.glossiness >= 1.0))) return;
   if (p.w == 0.0) {
     vec3 bg = params.background_mode == 2u ? params.background : vec3(0.0);
@@ -389,7 +391,7 @@ void main() {
         vec3 pem_term = blended_sample(light, b);
         // A region that adds nothing here needs no visibility.
         if (all(equal(pem_term, vec3(0.0)))) continue;
-        sum += light_visibility(light, i, p.xyz, face_normal, n) * pem_term;
+        sum += light_visibility(light, frame_pixel, p.xyz, face_normal, n) * pem_term;
       }
     }
     frame[i] = adding ? frame[i] + vec4(base * sum, 0.0) : vec4(base * sum, 1.0);
@@ -417,7 +419,7 @@ void main() {
       vec3 s_term = blended_sample(light, specular);
       // A region that adds nothing here needs no visibility.
       if (all(equal(d, vec3(0.0))) && all(equal(s_term, vec3(0.0)))) continue;
-      float vis = light_visibility(light, i, p.xyz, face_normal, n);
+      float vis = light_visibility(light, frame_pixel, p.xyz, face_normal, n);
       diffuse += vis * d;
       glossy += vis * s_term;
     }

@@ -15,11 +15,13 @@ struct ShadeLitParams {
   uint built_levels;
   uint mode;  // 0 glTF metallic-roughness, 1 the overrides
   // The lights whose maps this dispatch has (first_light, batch_lights): maps come in
-  // buffers that fit the device's storage range. adding = 1: add to the frame the earlier
-  // dispatches wrote; traced = 1: VIS from the traced buffer, no maps.
+  // buffers that fit the device's storage range. flags bit 0 (adding): add to the frame
+  // the earlier dispatches wrote; bit 1 (traced): VIS from the traced buffer, no maps.
+  // first_row: the frame row where this dispatch's band of G-buffer and frame buffers
+  // starts (frames are shaded in bands of rows that fit the storage range).
   uint first_light;
   uint batch_lights;
-  uint adding;
-  uint traced;
+  uint flags;
+  uint first_row;
 };
 layout(push_constant) uniform ShadeLitPush { ShadeLitParams params; };

@@ -18,6 +18,7 @@ struct alignas(16) BackgroundParams {
   glm::uvec2 frame_size;
   glm::uvec2 probe_size;
   glm::vec2 rotation;  // cos R, sin R
+  uint32_t first_row;  // the frame row this dispatch's band of the frame starts at
 };
 static_assert(sizeof(BackgroundParams) == 80);
 static_assert(offsetof(BackgroundParams, right) == 0);
@@ -27,5 +28,6 @@ static_assert(offsetof(BackgroundParams, floats_per_probe_buffer) == 44);
 static_assert(offsetof(BackgroundParams, frame_size) == 48);
 static_assert(offsetof(BackgroundParams, probe_size) == 56);
 static_assert(offsetof(BackgroundParams, rotation) == 64);
+static_assert(offsetof(BackgroundParams, first_row) == 72);
 
 }  // namespace pem

@@ -1,9 +1,11 @@
 #include "frame/background_pass.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
 #include <span>
+#include <string>
 
 #include "frame/background_params.hpp"
 #include "gpu/buffer.hpp"
@@ -28,22 +30,31 @@ Expected<Image> render_background(gpu::Context& ctx, const Image& probe, Degrees
   PEM_TRY(kernel, ctx.kernel(background_comp, 5, sizeof(BackgroundParams)));
   PEM_TRY(texels, gpu::upload_probe(ctx, probe));
   params.floats_per_probe_buffer = texels.floats_per_buffer();
-  const size_t pixel_count = size_t(camera.width) * camera.height;
-  PEM_TRY(frame, gpu::Buffer::create(ctx, pixel_count * 4 * sizeof(float)));
-  PEM_TRY(arena, gpu::DescriptorArena::create(ctx, 1, 5));
-
-  Status recorded = ok_status();
-  PEM_CHECK(ctx.submit_and_wait([&](VkCommandBuffer cmd) {
-    const auto probe_bindings = texels.bindings();
-    const std::array<const gpu::Buffer*, 5> bindings{probe_bindings[0], probe_bindings[1], probe_bindings[2],
-                                                     probe_bindings[3], &frame};
-    recorded = kernel->record(cmd, arena, bindings, gpu::push_bytes(params), (camera.width + 7) / 8,
-                             (camera.height + 7) / 8);
-  }));
-  PEM_CHECK(recorded);
-
+  // In bands of rows that fit the device's storage range, whole 8-row groups each.
+  const VkDeviceSize row_bytes = VkDeviceSize(camera.width) * 4 * sizeof(float);
+  uint32_t band_rows = uint32_t(std::min<VkDeviceSize>(ctx.info().max_storage_buffer_range / row_bytes, camera.height));
+  if (band_rows < camera.height) band_rows -= band_rows % 8;
+  if (band_rows == 0)
+    return make_error(ErrorCode::LimitExceeded, "a frame " + std::to_string(camera.width) +
+                                                    " pixels wide needs 8 rows of buffers, more than the device's storage range");
+  PEM_TRY(frame, gpu::Buffer::create(ctx, band_rows * row_bytes));
   Image out = Image::make(camera.width, camera.height, 4);
-  PEM_CHECK(frame.download(std::as_writable_bytes(std::span<float>(out.pixels))));
+  for (uint32_t first_row = 0; first_row < camera.height; first_row += band_rows) {
+    const uint32_t rows = std::min(band_rows, camera.height - first_row);
+    PEM_TRY(arena, gpu::DescriptorArena::create(ctx, 1, 5));
+    params.first_row = first_row;
+    Status recorded = ok_status();
+    PEM_CHECK(ctx.submit_and_wait([&](VkCommandBuffer cmd) {
+      const auto probe_bindings = texels.bindings();
+      const std::array<const gpu::Buffer*, 5> bindings{probe_bindings[0], probe_bindings[1], probe_bindings[2],
+                                                       probe_bindings[3], &frame};
+      recorded = kernel->record(cmd, arena, bindings, gpu::push_bytes(params), (camera.width + 7) / 8, (rows + 7) / 8);
+    }));
+    PEM_CHECK(recorded);
+    const size_t floats = size_t(rows) * camera.width * 4;
+    PEM_CHECK(frame.download(
+        std::as_writable_bytes(std::span<float>(out.pixels.data() + size_t(first_row) * camera.width * 4, floats))));
+  }
   return out;
 }
 

@@ -122,14 +122,23 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
 
   constexpr uint32_t kBindings = 14 + gpu::kProbeBufferCount;
   PEM_TRY(kernel, ctx.kernel(shade_lit_comp, kBindings, sizeof(ShadeLitParams)));
+  // The frame is shaded in bands of rows whose G-buffer copies and output each fit the
+  // device's storage range (lavapipe's 128 MiB ends at 8.4 M pixels); a band is a whole
+  // number of the kernel's 8-row groups, so no group reaches past its band.
+  const VkDeviceSize row_bytes = VkDeviceSize(camera.width) * 16;
+  uint32_t band_rows = uint32_t(std::min<VkDeviceSize>(ctx.info().max_storage_buffer_range / row_bytes, camera.height));
+  if (band_rows < camera.height) band_rows -= band_rows % 8;
+  if (band_rows == 0)
+    return make_error(ErrorCode::LimitExceeded, "a frame " + std::to_string(camera.width) +
+                                                    " pixels wide needs 8 rows of buffers, more than the device's storage range");
   std::array<gpu::Buffer, 6> targets;
   for (gpu::Buffer& target : targets) {
-    PEM_TRY(buffer, gpu::Buffer::create(ctx, pixels * 16));
+    PEM_TRY(buffer, gpu::Buffer::create(ctx, band_rows * row_bytes));
     target = std::move(buffer);
   }
   PEM_TRY(frame_buffer, upload_light_frames(ctx, maps, shading.depth_bounds));
   params.floats_per_probe_buffer = lighting.probe.floats_per_buffer();
-  PEM_TRY(out, gpu::Buffer::create(ctx, pixels * 16));
+  PEM_TRY(out, gpu::Buffer::create(ctx, band_rows * row_bytes));
   const std::vector<float> no_traced(1, 1.0f);
   const bool traced_given = traced_visibility && !traced_visibility->empty();
   PEM_TRY(traced, gpu::upload_buffer(ctx, std::span<const float>(traced_given ? *traced_visibility : no_traced)));
@@ -143,30 +152,36 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
   // Traced visibility needs no maps: one dispatch takes every light.
   const uint32_t batches = std::max<uint32_t>(uint32_t(maps.depths.size()), 1);
   const uint32_t per_batch = traced_visibility ? std::max<uint32_t>(params.light_count, 1) : maps.maps_per_buffer;
-  PEM_TRY(arena, gpu::DescriptorArena::create(ctx, batches, kBindings));
-  Status recorded = ok_status();
-  PEM_CHECK(ctx.submit_and_wait([&](VkCommandBuffer cmd) {
-    for (size_t t = 0; t < targets.size(); ++t) gbuffer.targets.colors[t].record_copy_to(cmd, targets[t].handle());
-    for (uint32_t b = 0; b < batches && recorded.ok(); ++b) {
-      const gpu::Buffer& depths = maps.depths.empty() ? no_maps : maps.depths[b];
-      const gpu::Buffer& bounds = b < maps.bounds.size() ? maps.bounds[b] : no_maps;
-      ShadeLitParams batch = params;
-      batch.first_light = b * per_batch;
-      batch.batch_lights = std::min(params.light_count - std::min(params.light_count, batch.first_light), per_batch);
-      batch.adding = b > 0 ? 1u : 0u;
-      batch.traced = traced_visibility ? 1u : 0u;
-      const auto probe_bindings = lighting.probe.bindings();
-      const std::array<const gpu::Buffer*, kBindings> bindings{
-          &targets[0],       &targets[1],       &targets[2],       &targets[3], &targets[4], &targets[5],
-          &depths,           &frame_buffer,     &lighting.pem_texels, &lighting.pem_table, &lighting.variances, &out,
-          probe_bindings[0], probe_bindings[1], probe_bindings[2], probe_bindings[3], &traced,          &bounds};
-      recorded = kernel->record(cmd, arena, bindings, gpu::push_bytes(batch), (camera.width + 7) / 8,
-                               (camera.height + 7) / 8);
-    }
-  }));
-  PEM_CHECK(recorded);
   Image image = Image::make(camera.width, camera.height, 4);
-  PEM_CHECK(out.download(std::as_writable_bytes(std::span<float>(image.pixels))));
+  for (uint32_t first_row = 0; first_row < camera.height; first_row += band_rows) {
+    const uint32_t rows = std::min(band_rows, camera.height - first_row);
+    PEM_TRY(arena, gpu::DescriptorArena::create(ctx, batches, kBindings));
+    Status recorded = ok_status();
+    PEM_CHECK(ctx.submit_and_wait([&](VkCommandBuffer cmd) {
+      for (size_t t = 0; t < targets.size(); ++t)
+        gbuffer.targets.colors[t].record_copy_to(cmd, targets[t].handle(), 0, first_row, rows);
+      for (uint32_t b = 0; b < batches && recorded.ok(); ++b) {
+        const gpu::Buffer& depths = maps.depths.empty() ? no_maps : maps.depths[b];
+        const gpu::Buffer& bounds = b < maps.bounds.size() ? maps.bounds[b] : no_maps;
+        ShadeLitParams batch = params;
+        batch.first_light = b * per_batch;
+        batch.batch_lights = std::min(params.light_count - std::min(params.light_count, batch.first_light), per_batch);
+        batch.flags = (b > 0 ? kShadeAdding : 0u) | (traced_visibility ? kShadeTraced : 0u);
+        batch.first_row = first_row;
+        const auto probe_bindings = lighting.probe.bindings();
+        const std::array<const gpu::Buffer*, kBindings> bindings{
+            &targets[0],       &targets[1],       &targets[2],          &targets[3],         &targets[4],
+            &targets[5],       &depths,           &frame_buffer,        &lighting.pem_texels, &lighting.pem_table,
+            &lighting.variances, &out,            probe_bindings[0],    probe_bindings[1],   probe_bindings[2],
+            probe_bindings[3], &traced,           &bounds};
+        recorded = kernel->record(cmd, arena, bindings, gpu::push_bytes(batch), (camera.width + 7) / 8, (rows + 7) / 8);
+      }
+    }));
+    PEM_CHECK(recorded);
+    const size_t floats = size_t(rows) * camera.width * 4;
+    PEM_CHECK(out.download(
+        std::as_writable_bytes(std::span<float>(image.pixels.data() + size_t(first_row) * camera.width * 4, floats))));
+  }
   return image;
 }
 

@@ -27,9 +27,14 @@ struct ShadeLitParams {
   uint32_t mode;  // 0 glTF metallic-roughness, 1 the overrides
   uint32_t first_light;
   uint32_t batch_lights;
-  uint32_t adding;
-  uint32_t traced;
+  uint32_t flags;      // kShadeAdding | kShadeTraced
+  uint32_t first_row;  // the frame row this dispatch's band of buffers starts at
 };
+
+// adding: add to the frame the earlier dispatches wrote; traced: VIS from the traced
+// buffer, no maps.
+constexpr uint32_t kShadeAdding = 1;
+constexpr uint32_t kShadeTraced = 2;
 static_assert(sizeof(ShadeLitParams) == 128);
 static_assert(offsetof(ShadeLitParams, eye) == 0);
 static_assert(offsetof(ShadeLitParams, right) == 16);
@@ -47,7 +52,7 @@ static_assert(offsetof(ShadeLitParams, built_levels) == 104);
 static_assert(offsetof(ShadeLitParams, mode) == 108);
 static_assert(offsetof(ShadeLitParams, first_light) == 112);
 static_assert(offsetof(ShadeLitParams, batch_lights) == 116);
-static_assert(offsetof(ShadeLitParams, adding) == 120);
-static_assert(offsetof(ShadeLitParams, traced) == 124);
+static_assert(offsetof(ShadeLitParams, flags) == 120);
+static_assert(offsetof(ShadeLitParams, first_row) == 124);
 
 }  // namespace pem

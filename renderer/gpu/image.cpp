@@ -137,11 +137,13 @@ Status DeviceImage::upload(std::span<const std::byte> texels) {
   });
 }
 
-void DeviceImage::record_copy_to(VkCommandBuffer cmd, VkBuffer buffer, VkDeviceSize offset) const {
+void DeviceImage::record_copy_to(VkCommandBuffer cmd, VkBuffer buffer, VkDeviceSize offset, uint32_t first_row,
+                                 uint32_t rows) const {
   VkBufferImageCopy region{};
   region.bufferOffset = offset;
   region.imageSubresource = {aspect_of(format_), 0, 0, 1};
-  region.imageExtent = {width_, height_, 1};
+  region.imageOffset = {0, int32_t(first_row), 0};
+  region.imageExtent = {width_, rows == 0 ? height_ - first_row : rows, 1};
   transition(cmd, image_, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, aspect_of(format_));
   vkCmdCopyImageToBuffer(cmd, image_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buffer, 1, &region);
   transition(cmd, image_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL, aspect_of(format_));

@@ -34,7 +34,9 @@ class DeviceImage {
   Status upload(std::span<const std::byte> texels);
   Status download(std::span<std::byte> texels) const;
   // Records a copy of every texel into `buffer` (tightly packed rows) for compute passes.
-  void record_copy_to(VkCommandBuffer cmd, VkBuffer buffer, VkDeviceSize offset = 0) const;
+  // Rows first_row .. first_row + rows - 1 (rows 0: to the last), tightly packed.
+  void record_copy_to(VkCommandBuffer cmd, VkBuffer buffer, VkDeviceSize offset = 0, uint32_t first_row = 0,
+                      uint32_t rows = 0) const;
 
  private:
   void reset();
