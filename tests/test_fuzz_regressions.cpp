@@ -20,12 +20,32 @@ TEST(FuzzRegressions, AGlbWhoseHeaderDeclaresMoreBytesThanTheFileIsRefused) {
 }
 
 // A 344-byte OpenEXR whose attribute declares 1.7 GB: the decoder allocated it before
-// failing, seconds of CPU per file (found as a fuzz_probe timeout).
+// failing, seconds of CPU per file (found as a fuzz_probe timeout). Its channel list is
+// damaged too, and that is found first; ImageMemory tests the attribute alone.
 TEST(FuzzRegressions, AnExrAttributeDeclaringMoreBytesThanTheFileIsRefusedBeforeDecoding) {
   auto probe = pem::read_probe(kData / "exr-attribute-past-file.exr");
   ASSERT_FALSE(probe.ok());
   EXPECT_EQ(probe.error().code, pem::ErrorCode::InvalidArgument);
+  EXPECT_NE(probe.error().message.find("channel 'G' is sampled every 268435457 x 1 pixels"), std::string::npos)
+      << probe.error().message;
+}
+
+// The same through an attribute name longer than OpenEXR's 31 characters, which the
+// decoder reads anyway: every name up to 255 characters is checked.
+TEST(FuzzRegressions, AnExrAttributeWithALongNameDeclaringMoreBytesThanTheFileIsRefused) {
+  auto probe = pem::read_probe(kData / "exr-long-name-attribute-past-file.exr");
+  ASSERT_FALSE(probe.ok());
+  EXPECT_EQ(probe.error().code, pem::ErrorCode::InvalidArgument);
   EXPECT_NE(probe.error().message.find("but only"), std::string::npos) << probe.error().message;
+}
+
+// A channel sampled every -255 x 255 pixels made the decoder allocate gigabytes.
+TEST(FuzzRegressions, AnExrWithASubsampledChannelIsRefusedNamingIt) {
+  auto probe = pem::read_probe(kData / "exr-subsampled-channel.exr");
+  ASSERT_FALSE(probe.ok());
+  EXPECT_EQ(probe.error().code, pem::ErrorCode::InvalidArgument);
+  EXPECT_NE(probe.error().message.find("channel 'R' is sampled every -255 x 255 pixels"), std::string::npos)
+      << probe.error().message;
 }
 
 }  // namespace

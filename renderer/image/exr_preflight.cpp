@@ -5,12 +5,36 @@
 namespace pem {
 namespace {
 
-constexpr uint32_t kLongNames = 0x400;
 constexpr uint32_t kMultipart = 0x1000;
 
 uint32_t read_u32(std::span<const uint8_t> bytes, size_t at) {
   return uint32_t(bytes[at]) | uint32_t(bytes[at + 1]) << 8 | uint32_t(bytes[at + 2]) << 16 |
          uint32_t(bytes[at + 3]) << 24;
+}
+
+// Channels of a "chlist" value: each sampled at every pixel (a probe has no subsampled
+// channels) and of a pixel type OpenEXR knows. A subsampled channel with a wild sampling
+// made the decoder allocate gigabytes.
+Status check_channels(std::span<const uint8_t> value, const std::string& name) {
+  size_t at = 0;
+  while (at < value.size() && value[at] != 0) {
+    size_t end = at;
+    while (end < value.size() && value[end] != 0) ++end;
+    if (end + 17 > value.size()) return ok_status();
+    const std::string channel(reinterpret_cast<const char*>(value.data() + at), end - at);
+    const uint32_t type = read_u32(value, end + 1);
+    const auto x_sampling = int32_t(read_u32(value, end + 9)), y_sampling = int32_t(read_u32(value, end + 13));
+    if (type > 2)
+      return make_error(ErrorCode::InvalidArgument,
+                        name + ": OpenEXR channel '" + channel + "' has pixel type " + std::to_string(type) +
+                            ", not UINT, HALF or FLOAT");
+    if (x_sampling != 1 || y_sampling != 1)
+      return make_error(ErrorCode::InvalidArgument,
+                        name + ": OpenEXR channel '" + channel + "' is sampled every " + std::to_string(x_sampling) +
+                            " x " + std::to_string(y_sampling) + " pixels; a probe needs every channel at every pixel");
+    at = end + 17;
+  }
+  return ok_status();
 }
 
 // A null-terminated string of at most `longest` characters at `at`; npos when none.
@@ -26,7 +50,9 @@ size_t string_end(std::span<const uint8_t> bytes, size_t at, size_t longest) {
 Status check_exr_attribute_sizes(std::span<const uint8_t> bytes, const std::string& name) {
   if (bytes.size() < 8) return ok_status();
   const uint32_t flags = read_u32(bytes, 4);
-  const size_t longest = (flags & kLongNames) ? 255 : 31;
+  // Names are at most 31 characters without the long-names flag, but the decoder reads
+  // longer ones anyway: every name up to 255 is walked.
+  const size_t longest = 255;
   size_t at = 8;
   while (at < bytes.size()) {
     // One header: attributes until an empty name.
@@ -43,6 +69,8 @@ Status check_exr_attribute_sizes(std::span<const uint8_t> bytes, const std::stri
                           name + ": OpenEXR header attribute '" + attribute + "' declares " + std::to_string(declared) +
                               " bytes, but only " + std::to_string(left) + " follow it");
       }
+      const std::string type(reinterpret_cast<const char*>(bytes.data() + name_end + 1), type_end - name_end - 1);
+      if (type == "chlist") PEM_CHECK(check_channels(bytes.subspan(value, size_t(declared)), name));
       at = value + size_t(declared);
     }
     ++at;  // the header's terminating null

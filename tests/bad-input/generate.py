@@ -184,6 +184,11 @@ def probes(c):
               "OpenEXR data window declares %d x %d" % (w, h))
     oversized = good_exr[:8] + b"cree\0string\0" + struct.pack("<i", 1767337472) + good_exr[8:]
     c.add("attribute-larger-than-file.exr", oversized, "probe", "OpenEXR header attribute declaring 1.7 GB in a small file")
+    long_name = good_exr[:8] + b"x" * 40 + b"\0string\0" + struct.pack("<i", 1660944384) + good_exr[8:]
+    c.add("long-name-attribute-larger-than-file.exr", long_name, "probe",
+          "OpenEXR attribute with a 40-character name declaring 1.6 GB in a small file")
+    subsampled = exr(16, 8).replace(struct.pack("<iBBBBii", 2, 0, 0, 0, 0, 1, 1) + b"R", struct.pack("<iBBBBii", 2, 0, 0, 0, 0, 2, 2) + b"R", 1)
+    c.add("subsampled-channel.exr", subsampled, "probe", "OpenEXR channel sampled every 2 x 2 pixels")
     c.add("negative-window.exr", exr(16, 8, data_window=(10, 10, 0, 0)), "probe", "OpenEXR data window with max < min")
     c.add("huge-negative-window.exr", exr(16, 8, data_window=(-2**31, -2**31, 2**31 - 1, 2**31 - 1)), "probe",
           "OpenEXR data window spanning the whole int range")
