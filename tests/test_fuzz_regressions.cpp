@@ -48,4 +48,16 @@ TEST(FuzzRegressions, AnExrWithASubsampledChannelIsRefusedNamingIt) {
       << probe.error().message;
 }
 
+// A box2i declared 10 bytes long: the decoder reads 16 anyway, the rest of the header
+// shifts into garbage names and sizes, and gigabytes were allocated. The name's stray byte
+// is shown as '?', so the message stays valid UTF-8.
+TEST(FuzzRegressions, AnExrFixedSizeAttributeDeclaringAnotherSizeIsRefused) {
+  auto probe = pem::read_probe(kData / "exr-short-box2i.exr");
+  ASSERT_FALSE(probe.ok());
+  EXPECT_EQ(probe.error().code, pem::ErrorCode::InvalidArgument);
+  EXPECT_NE(probe.error().message.find("attribute 'di?playWindow' of type box2i declares 10 bytes, not 16"),
+            std::string::npos)
+      << probe.error().message;
+}
+
 }  // namespace

@@ -12,6 +12,14 @@ uint32_t read_u32(std::span<const uint8_t> bytes, size_t at) {
          uint32_t(bytes[at + 3]) << 24;
 }
 
+// A name from the file as a message may show it: bytes outside printable ASCII become '?',
+// so a hostile name cannot put invalid UTF-8 into a JSON error.
+std::string printable(std::span<const uint8_t> bytes, size_t from, size_t to) {
+  std::string out;
+  for (size_t i = from; i < to; ++i) out += bytes[i] >= 0x20 && bytes[i] < 0x7f ? char(bytes[i]) : '?';
+  return out;
+}
+
 // Channels of a "chlist" value: each sampled at every pixel (a probe has no subsampled
 // channels) and of a pixel type OpenEXR knows. A subsampled channel with a wild sampling
 // made the decoder allocate gigabytes.
@@ -21,7 +29,7 @@ Status check_channels(std::span<const uint8_t> value, const std::string& name) {
     size_t end = at;
     while (end < value.size() && value[end] != 0) ++end;
     if (end + 17 > value.size()) return ok_status();
-    const std::string channel(reinterpret_cast<const char*>(value.data() + at), end - at);
+    const std::string channel = printable(value, at, end);
     const uint32_t type = read_u32(value, end + 1);
     const auto x_sampling = int32_t(read_u32(value, end + 9)), y_sampling = int32_t(read_u32(value, end + 13));
     if (type > 2)
@@ -35,6 +43,18 @@ Status check_channels(std::span<const uint8_t> value, const std::string& name) {
     at = end + 17;
   }
   return ok_status();
+}
+
+// The value sizes of OpenEXR's fixed-size attribute types. The decoder reads that many
+// bytes whatever the header declares, so a box2i declared 10 bytes long shifts the rest of
+// its header: garbage names and sizes, and a multi-gigabyte allocation followed.
+size_t fixed_size(const std::string& type) {
+  if (type == "box2i" || type == "box2f") return 16;
+  if (type == "v3i" || type == "v3f") return 12;
+  if (type == "v2i" || type == "v2f" || type == "double") return 8;
+  if (type == "int" || type == "float") return 4;
+  if (type == "compression" || type == "lineOrder") return 1;
+  return 0;
 }
 
 // A null-terminated string of at most `longest` characters at `at`; npos when none.
@@ -64,12 +84,19 @@ Status check_exr_attribute_sizes(std::span<const uint8_t> bytes, const std::stri
       const auto declared = int32_t(read_u32(bytes, type_end + 1));
       const size_t value = type_end + 5, left = bytes.size() - value;
       if (declared < 0 || size_t(declared) > left) {
-        const std::string attribute(reinterpret_cast<const char*>(bytes.data() + at), name_end - at);
+        const std::string attribute = printable(bytes, at, name_end);
         return make_error(ErrorCode::InvalidArgument,
                           name + ": OpenEXR header attribute '" + attribute + "' declares " + std::to_string(declared) +
                               " bytes, but only " + std::to_string(left) + " follow it");
       }
-      const std::string type(reinterpret_cast<const char*>(bytes.data() + name_end + 1), type_end - name_end - 1);
+      const std::string type = printable(bytes, name_end + 1, type_end);
+      const size_t expected = fixed_size(type);
+      if (expected != 0 && size_t(declared) != expected) {
+        const std::string attribute = printable(bytes, at, name_end);
+        return make_error(ErrorCode::InvalidArgument, name + ": OpenEXR header attribute '" + attribute + "' of type " +
+                                                          type + " declares " + std::to_string(declared) +
+                                                          " bytes, not " + std::to_string(expected));
+      }
       if (type == "chlist") PEM_CHECK(check_channels(bytes.subspan(value, size_t(declared)), name));
       at = value + size_t(declared);
     }

@@ -189,6 +189,9 @@ def probes(c):
           "OpenEXR attribute with a 40-character name declaring 1.6 GB in a small file")
     subsampled = exr(16, 8).replace(struct.pack("<iBBBBii", 2, 0, 0, 0, 0, 1, 1) + b"R", struct.pack("<iBBBBii", 2, 0, 0, 0, 0, 2, 2) + b"R", 1)
     c.add("subsampled-channel.exr", subsampled, "probe", "OpenEXR channel sampled every 2 x 2 pixels")
+    short_box = exr(16, 8).replace(b"displayWindow\0box2i\0" + struct.pack("<i", 16),
+                                   b"displayWindow\0box2i\0" + struct.pack("<i", 10), 1)
+    c.add("short-box2i.exr", short_box, "probe", "OpenEXR box2i attribute declared 10 bytes long")
     c.add("negative-window.exr", exr(16, 8, data_window=(10, 10, 0, 0)), "probe", "OpenEXR data window with max < min")
     c.add("huge-negative-window.exr", exr(16, 8, data_window=(-2**31, -2**31, 2**31 - 1, 2**31 - 1)), "probe",
           "OpenEXR data window spanning the whole int range")
