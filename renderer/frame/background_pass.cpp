@@ -8,6 +8,7 @@
 #include <string>
 
 #include "frame/background_params.hpp"
+#include "frame/frame_bands.hpp"
 #include "gpu/buffer.hpp"
 #include "gpu/compute_kernel.hpp"
 #include "gpu/probe_buffers.hpp"
@@ -30,13 +31,9 @@ Expected<Image> render_background(gpu::Context& ctx, const Image& probe, Degrees
   PEM_TRY(kernel, ctx.kernel(background_comp, 5, sizeof(BackgroundParams)));
   PEM_TRY(texels, gpu::upload_probe(ctx, probe));
   params.floats_per_probe_buffer = texels.floats_per_buffer();
-  // In bands of rows that fit the device's storage range, whole 8-row groups each.
+  // In bands of rows (frame/frame_bands.hpp).
   const VkDeviceSize row_bytes = VkDeviceSize(camera.width) * 4 * sizeof(float);
-  uint32_t band_rows = uint32_t(std::min<VkDeviceSize>(ctx.info().max_storage_buffer_range / row_bytes, camera.height));
-  if (band_rows < camera.height) band_rows -= band_rows % 8;
-  if (band_rows == 0)
-    return make_error(ErrorCode::LimitExceeded, "a frame " + std::to_string(camera.width) +
-                                                    " pixels wide needs 8 rows of buffers, more than the device's storage range");
+  PEM_TRY(band_rows, frame_band_rows(ctx, camera.width, camera.height, 4 * sizeof(float)));
   PEM_TRY(frame, gpu::Buffer::create(ctx, band_rows * row_bytes));
   Image out = Image::make(camera.width, camera.height, 4);
   for (uint32_t first_row = 0; first_row < camera.height; first_row += band_rows) {

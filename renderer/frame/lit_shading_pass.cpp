@@ -12,6 +12,7 @@
 #include <glm/vec4.hpp>
 
 #include "frame/depth_bounds.hpp"
+#include "frame/frame_bands.hpp"
 #include "frame/light_frame.hpp"
 #include "frame/shade_lit_params.hpp"
 #include "gpu/buffer.hpp"
@@ -122,15 +123,9 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
 
   constexpr uint32_t kBindings = 14 + gpu::kProbeBufferCount;
   PEM_TRY(kernel, ctx.kernel(shade_lit_comp, kBindings, sizeof(ShadeLitParams)));
-  // The frame is shaded in bands of rows whose G-buffer copies and output each fit the
-  // device's storage range (lavapipe's 128 MiB ends at 8.4 M pixels); a band is a whole
-  // number of the kernel's 8-row groups, so no group reaches past its band.
+  // The frame is shaded in bands of rows (frame/frame_bands.hpp).
   const VkDeviceSize row_bytes = VkDeviceSize(camera.width) * 16;
-  uint32_t band_rows = uint32_t(std::min<VkDeviceSize>(ctx.info().max_storage_buffer_range / row_bytes, camera.height));
-  if (band_rows < camera.height) band_rows -= band_rows % 8;
-  if (band_rows == 0)
-    return make_error(ErrorCode::LimitExceeded, "a frame " + std::to_string(camera.width) +
-                                                    " pixels wide needs 8 rows of buffers, more than the device's storage range");
+  PEM_TRY(band_rows, frame_band_rows(ctx, camera.width, camera.height, 16));
   std::array<gpu::Buffer, 6> targets;
   for (gpu::Buffer& target : targets) {
     PEM_TRY(buffer, gpu::Buffer::create(ctx, band_rows * row_bytes));
