@@ -7,8 +7,8 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(PEM_WERROR "Treat compiler warnings as errors" $ENV{CI})
-option(PEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(PEM_FUZZ "Build the libFuzzer targets (clang): everything instrumented for coverage, ASan and UBSan" OFF)
+option(PEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (LSan on)" OFF)
+option(PEM_FUZZ "Build the libFuzzer targets (clang): everything instrumented for libFuzzer's coverage" OFF)
 
 add_library(pem_warnings INTERFACE)
 target_compile_options(pem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
@@ -21,10 +21,9 @@ if(PEM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
-
 if(PEM_FUZZ)
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # The targets link -fsanitize=fuzzer themselves; everything else only carries the coverage.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Vulkan REQUIRED)

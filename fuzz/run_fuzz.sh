@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Runs every fuzz target for SECONDS each, JOBS at a time, from seeds made by make_seeds.py
-# (the corpus grows in build-fuzz/corpus/TARGET across runs). Fails when a target finds a
-# crash, a leak or a timeout; the input is left as build-fuzz/artifacts/TARGET/crash-*.
+# (the corpus grows in BUILD/corpus/TARGET across runs). Fails when a target finds a
+# crash, a leak or a timeout; the input is left as BUILD/artifacts/TARGET/crash-*.
+# BUILD is $PEM_FUZZ_BUILD, build-check (the `check` preset) unless set.
 # libFuzzer's per-input timeout is wall-clock, so it is generous: on a shared 2-core
 # machine a 10 s limit was hit by an input that runs in 0.7 s of CPU.
 #
-#   fuzz/run_fuzz.sh [SECONDS] [JOBS] [TARGET ...]     (after: cmake --build --preset fuzz)
+#   fuzz/run_fuzz.sh [SECONDS] [JOBS] [TARGET ...]     (after: cmake --preset check && cmake --build --preset fuzz)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -13,7 +14,7 @@ jobs=${2:-2}
 shift $(( $# < 2 ? $# : 2 ))
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(fuzz_render_request fuzz_batch_manifest fuzz_multipart fuzz_probe fuzz_gltf)
-build=build-fuzz
+build=${PEM_FUZZ_BUILD:-build-check}
 seeds=$build/seeds
 [ -d "$seeds" ] || /usr/bin/python3 fuzz/make_seeds.py "$seeds" ../shared/assets >/dev/null
 

@@ -5,6 +5,8 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config
+  # The test build (the `check` preset): clang with its sanitizer and libFuzzer runtimes.
+  clang clang-14 libclang-rt-14-dev libfuzzer-14-dev
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers
   glslang-tools glslang-dev spirv-tools
   libglm-dev libtinygltf-dev libopenimageio-dev
