@@ -1,16 +1,6 @@
 // What the shadow filter reads per frame and per light; renderer/frame/light_frame.hpp
 // mirrors it.
-const uint kShadowTaps = 12u;
 
-// A tap of a 2D Gaussian of unit variance per axis: the blocker search's and the
-// percentage-closer filter's (the search's turned by 1.3 rad).
-struct ShadowTap {
-  vec2 search;
-  vec2 pcf;
-};
-
-// A light's shadow map frame (axes, scaled by the box's inverse extents), the spread of
-// its region, and the direction each filter tap stands for (xyz).
 // Where a map's depth pyramid keeps each level: level[k] = (first texel in the map's
 // pyramid, texels per side) for k = first_level .. levels, each texel covering 2^k x 2^k
 // map texels; level[0] is the map. levels = 0: no pyramid.
@@ -23,6 +13,8 @@ struct DepthBoundsLayout {
   uvec4 level[kMaxDepthBoundsLevels];
 };
 
+// A light's shadow map frame (axes, scaled by the box's inverse extents) and the spread of
+// its region.
 struct LightFrame {
   vec3 right;
   float inv_half_width;
@@ -32,5 +24,4 @@ struct LightFrame {
   float inv_depth_range;
   vec3 origin;
   float spread;  // radians, RMS over both axes
-  vec4 tap_directions[kShadowTaps];
 };

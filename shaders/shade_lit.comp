@@ -26,7 +26,6 @@ layout(std430, binding = 5) readonly buffer Face { vec4 face[]; };  // the trian
 layout(std430, binding = 6) readonly buffer ShadowDepth { float shadow_depth[]; };
 // lit_shading_pass.cpp makes them all.
 layout(std430, binding = 7) readonly buffer ShadowFrames {
-  ShadowTap shadow_taps[kShadowTaps];
   DepthBoundsLayout depth_bounds;
   LightFrame light_frames[];
 };
@@ -204,11 +203,38 @@ vec3 blended_sample(uint light, BlendTaps b) {
   return b.t > 0.0 ? mix(a, pem_sample(light, b.upper), b.t) : a;
 }
 
-// The shadow taps (golden-angle spiral, radii at the Rayleigh quantiles); the outermost
-// sits at kOuterTap.
-const float kOuterTap = 2.5231;
-// The widest filter, in shadow-map texels: wider penumbrae are filtered at this width.
+// Tap i of n of a 2D Gaussian of unit variance per axis: a golden-angle spiral with radii at
+// the Rayleigh quantiles, turned by `turn`. The outermost of n lies at sqrt(2 ln 2n).
+vec2 gaussian_tap(uint i, uint n, float turn) {
+  float radius = sqrt(-2.0 * log(1.0 - (float(i) + 0.5) / float(n)));
+  float a = float(i) * 2.39996323 + turn;
+  return radius * vec2(cos(a), sin(a));
+}
+
+// The blocker search: 12 taps, the outermost at sqrt(2 ln 24).
+const uint kSearchTaps = 12u;
+const float kOuterSearchTap = 2.5208;
+// The widest search, in shadow-map texels; the filter's Gaussian is at most this over
+// kOuterSearchTap wide (sigma, texels).
 const float kMaxPenumbraTexels = 32.0;
+const float kMaxFilterSigma = kMaxPenumbraTexels / kOuterSearchTap;
+// The filter: as many taps as keep neighbours about 1.5 texels apart over the Gaussian's
+// disc of radius 2 sigma (pi (2 sigma / 1.5)^2 = 5.585 sigma^2), between 8 and 32; the
+// outermost of 32 at sqrt(2 ln 64). Even a narrow penumbra keeps 8: each tap also stands
+// for a direction of the region, whose cosine weighs it (a 2x2 filter there lost that).
+const uint kMinFilterTaps = 8u;
+const uint kMaxFilterTaps = 32u;
+const float kOuterFilterTap = 2.8841;
+const float kFilterTurn = 1.3;  // the filter's spiral against the search's
+
+// Each pixel and light turns both spirals by its own angle (interleaved gradient noise,
+// decorrelated across lights by the golden ratio). Under one fixed pattern a blocker
+// narrower than the taps' spacing shows as a copy per tap; turned, the copies become a
+// fine noise that neighbouring pixels and the other lights average away.
+float tap_turn(uvec2 pixel, uint light) {
+  float ign = fract(52.9829189 * fract(dot(vec2(pixel), vec2(0.06711056, 0.00583715))));
+  return 6.2831853 * fract(ign + 0.61803399 * float(light));
+}
 
 
 struct ShadowLookup {
@@ -275,11 +301,24 @@ float decided_visibility(ShadowLookup q, uint light, float reach) {
   return decided;
 }
 
+// The 2x2 bilinear percentage-closer filter at the receiver.
+float bilinear_visibility(ShadowLookup q) {
+  vec2 base = floor(q.s);
+  vec2 w = q.s - base;
+  float lit = 0.0, blocker;
+  for (int k = 0; k < 4; ++k) {
+    vec2 c = vec2(k & 1, k >> 1);
+    float wk = (c.x == 1.0 ? w.x : 1.0 - w.x) * (c.y == 1.0 ? w.y : 1.0 - w.y);
+    lit += tap_lit(q, base + c - q.s, blocker) ? wk : 0.0;
+  }
+  return lit;
+}
+
 // VIS_i: the fraction of the light's region seen from p, as a percentage-closer filter
 // whose width follows the region's radiance-weighted spread and the blocker's distance
 // (PCSS). A region without spread (one texel) casts a hard shadow, filtered 2x2.
 // n: the triangle's normal; shading: the shading normal, whose cosine weights the taps.
-float visibility(uint light, vec3 p, vec3 n, vec3 shading) {
+float visibility(uint light, uvec2 pixel, vec3 p, vec3 n, vec3 shading) {
   LightFrame lf = light_frames[light];
   vec3 r = lf.right, u = lf.up, f = lf.forward;
   ShadowLookup q;
@@ -296,52 +335,47 @@ float visibility(uint light, vec3 p, vec3 n, vec3 shading) {
   nf = abs(nf) < 0.05 ? (nf < 0.0 ? -0.05 : 0.05) : nf;
   q.slope = -vec2(dot(n, r), dot(n, u)) / nf * texel;
   q.bias = 1e-5 * q.range + 0.1 * max(texel.x, texel.y) + 0.05 * (abs(q.slope.x) + abs(q.slope.y));
-  float blocker;
   float sigma = lf.spread * 0.70710678;  // per axis
-  if (sigma == 0.0) {
-    vec2 base = floor(q.s);
-    vec2 w = q.s - base;
-    float lit = 0.0;
-    for (int k = 0; k < 4; ++k) {
-      vec2 c = vec2(k & 1, k >> 1);
-      float wk = (c.x == 1.0 ? w.x : 1.0 - w.x) * (c.y == 1.0 ? w.y : 1.0 - w.y);
-      lit += tap_lit(q, base + c - q.s, blocker) ? wk : 0.0;
-    }
-    return lit;
-  }
+  if (sigma == 0.0) return bilinear_visibility(q);
   // Blockers can be anywhere between p and the near face: search the widest footprint.
   float world_texel = max(texel.x, texel.y);
-  float search = min(tan(min(kOuterTap * sigma, 1.4)) * q.z / world_texel, kMaxPenumbraTexels);
+  float search = min(tan(min(kOuterSearchTap * sigma, 1.4)) * q.z / world_texel, kMaxPenumbraTexels);
   // The filter's taps reach no farther than its widest width (blockers at the map's near
   // face) or the search.
-  float filter_reach = kOuterTap * min(tan(min(sigma, 1.4)) * abs(q.z) / world_texel, kMaxPenumbraTexels / kOuterTap);
+  float filter_reach = kOuterFilterTap * min(tan(min(sigma, 1.4)) * abs(q.z) / world_texel, kMaxFilterSigma);
   float decided = decided_visibility(q, light, max(abs(search), filter_reach));
   if (decided >= 0.0) return decided;
-  float sum = 0.0, count = 0.0;
-  for (uint i = 0u; i < kShadowTaps; ++i)
-    if (!tap_lit(q, shadow_taps[i].search * (search / kOuterTap), blocker)) {
+  float turn = tap_turn(pixel, light);
+  float sum = 0.0, count = 0.0, blocker;
+  for (uint i = 0u; i < kSearchTaps; ++i)
+    if (!tap_lit(q, gaussian_tap(i, kSearchTaps, turn) * (search / kOuterSearchTap), blocker)) {
       sum += blocker;
       count += 1.0;
     }
   if (count == 0.0) return 1.0;
   float distance = max(q.z - sum / count, 0.0);
-  float width = min(tan(min(sigma, 1.4)) * distance / world_texel, kMaxPenumbraTexels / kOuterTap);
+  float width = min(tan(min(sigma, 1.4)) * distance / world_texel, kMaxFilterSigma);
+  uint taps = clamp(uint(ceil(5.585 * width * width)), kMinFilterTaps, kMaxFilterTaps);
   // Each tap stands for a direction of the region (the same Gaussian in angle); weighting
   // it by the receiver's cosine makes VIS the cosine- and radiance-weighted visible fraction
-  // that PEM_i's own cosine weighting asks for.
+  // that PEM_i's own cosine weighting asks for. The tap's direction is -f + tan(a.x) r +
+  // tan(a.y) u, normalised.
+  float along = -dot(shading, f), across_r = dot(shading, r), across_u = dot(shading, u);
   float lit = 0.0, total = 0.0;
-  for (uint i = 0u; i < kShadowTaps; ++i) {
-    float w = max(dot(shading, lf.tap_directions[i].xyz), 0.0);
+  for (uint i = 0u; i < taps; ++i) {
+    vec2 t = gaussian_tap(i, taps, turn + kFilterTurn);
+    vec2 a = tan(clamp(sigma * t, -1.4, 1.4));
+    float w = max((along + a.x * across_r + a.y * across_u) * inversesqrt(1.0 + dot(a, a)), 0.0);
     total += w;
-    lit += tap_lit(q, shadow_taps[i].pcf * width, blocker) ? w : 0.0;
+    lit += tap_lit(q, t * width, blocker) ? w : 0.0;
   }
   return total > 0.0 ? lit / total : 0.0;
 }
 
 // VIS_i from the traced buffer where the dispatch has one, else from the light's map.
-float light_visibility(uint light, uint pixel, vec3 p, vec3 n, vec3 shading) {
-  if ((params.flags & 2u) != 0u) return traced_visibility[pixel * params.light_count + light];
-  return visibility(light, p, n, shading);
+float light_visibility(uint light, uvec2 pixel, uint frame_pixel, vec3 p, vec3 n, vec3 shading) {
+  if ((params.flags & 2u) != 0u) return traced_visibility[frame_pixel * params.light_count + light];
+  return visibility(light, pixel, p, n, shading);
 }
 
 // The part of a specular lobe (axis r', per-axis variance v(g)) above the triangle's plane:
@@ -391,7 +425,7 @@ void main() {
         vec3 pem_term = blended_sample(light, b);
         // A region that adds nothing here needs no visibility.
         if (all(equal(pem_term, vec3(0.0)))) continue;
-        sum += light_visibility(light, frame_pixel, p.xyz, face_normal, n) * pem_term;
+        sum += light_visibility(light, pixel, frame_pixel, p.xyz, face_normal, n) * pem_term;
       }
     }
     frame[i] = adding ? frame[i] + vec4(base * sum, 0.0) : vec4(base * sum, 1.0);
@@ -419,7 +453,7 @@ void main() {
       vec3 s_term = blended_sample(light, specular);
       // A region that adds nothing here needs no visibility.
       if (all(equal(d, vec3(0.0))) && all(equal(s_term, vec3(0.0)))) continue;
-      float vis = light_visibility(light, frame_pixel, p.xyz, face_normal, n);
+      float vis = light_visibility(light, pixel, frame_pixel, p.xyz, face_normal, n);
       diffuse += vis * d;
       glossy += vis * s_term;
     }

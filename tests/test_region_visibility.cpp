@@ -253,23 +253,79 @@ TEST(RenderRequest, VisibilityFieldsParseWithDefaultsAndRejectBadValuesNamingThe
 
 struct ShadedBothWays {
   pem::Image maps, rays;
+  pem::Image positions;  // the G-buffer's
 };
 
-// shade_lit over the rasterised scene, once with 512² shadow maps, once with traced VIS.
+// shade_lit over the rasterised scene, once with shadow maps, once with traced VIS.
 ShadedBothWays shade_both_ways(pem::gpu::Context& ctx, const pem::Scene& scene, const pem::Image& probe,
-                               const pem::Camera& camera, uint32_t lights) {
-  const auto lit = pem::testing::render_with_shadow_maps(ctx, scene, probe, camera, lights);
+                               const pem::Camera& camera, uint32_t lights,
+                               const pem::testing::LitFrameOptions& frame = {}, uint32_t samples = 16) {
+  const auto lit = pem::testing::render_with_shadow_maps(ctx, scene, probe, camera, lights, frame);
   auto positions = pem::download_target(lit.gbuffer.targets.colors[0]);
   auto normals = pem::download_target(lit.gbuffer.targets.colors[1]);
   const auto geometry = embree(scene);
   pem::reference::RegionVisibilityOptions options;
-  options.samples = 16;
+  options.samples = samples;
   auto vis = pem::reference::region_visibility(geometry, probe, pem::Degrees{0.0}, lit.lighting.lights.lights,
                                                {&*positions, &*normals}, options);
   EXPECT_TRUE(vis.ok()) << vis.error().message;
   auto with_rays = pem::shade_lit(ctx, lit.gbuffer, lit.basis, probe, lit.lighting, pem::ShadowMaps{}, {}, &*vis);
   EXPECT_TRUE(with_rays.ok()) << with_rays.error().message;
-  return {lit.frame, *with_rays};
+  return {lit.frame, *with_rays, *positions};
+}
+
+// How far the maps' shading departs from the rays' in shape over the ground (y = 0): the
+// difference less its median (a uniform offset is not a shape), averaged over blocks of
+// `block` x `block` pixels, which averages the rays' noise and any fine noise of the
+// filter's away but keeps a shadow's copies; RMS over the blocks, relative to the rays'
+// mean. Green channel.
+double shape_difference(const ShadedBothWays& shaded, uint32_t block) {
+  const uint32_t w = shaded.maps.width, h = shaded.maps.height;
+  auto ground = [&](uint32_t x, uint32_t y) {
+    return shaded.maps.at(x, y)[3] != 0.0f && std::abs(shaded.positions.at(x, y)[1]) < 1e-3f;
+  };
+  std::vector<double> d;
+  double rays = 0.0;
+  for (uint32_t y = 0; y < h; ++y)
+    for (uint32_t x = 0; x < w; ++x)
+      if (ground(x, y)) {
+        d.push_back(shaded.maps.at(x, y)[1] - shaded.rays.at(x, y)[1]);
+        rays += shaded.rays.at(x, y)[1];
+      }
+  if (d.empty()) return 0.0;
+  rays /= double(d.size());
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  const double median = d[d.size() / 2];
+  double sum = 0.0;
+  size_t blocks = 0;
+  for (uint32_t by = 0; by + block <= h; by += block)
+    for (uint32_t bx = 0; bx + block <= w; bx += block) {
+      double e = 0.0;
+      bool all_ground = true;
+      for (uint32_t y = by; y < by + block; ++y)
+        for (uint32_t x = bx; x < bx + block; ++x) {
+          all_ground = all_ground && ground(x, y);
+          e += shaded.maps.at(x, y)[1] - shaded.rays.at(x, y)[1] - median;
+        }
+      if (!all_ground) continue;
+      e /= double(block * block);
+      sum += e * e;
+      ++blocks;
+    }
+  return blocks == 0 ? 0.0 : std::sqrt(sum / double(blocks)) / rays;
+}
+
+// A ground with a thin pole (0.1 wide, 1.5 high) standing on it.
+pem::Scene ground_with_pole() {
+  pem::Scene s;
+  add_quad(s, {-4, 0, 4}, {4, 0, 4}, {4, 0, -4}, {-4, 0, -4}, {0, 1, 0});
+  const float h = 0.05f, top = 1.5f;
+  add_quad(s, {h, 0, h}, {h, 0, -h}, {h, top, -h}, {h, top, h}, {1, 0, 0});
+  add_quad(s, {-h, 0, -h}, {-h, 0, h}, {-h, top, h}, {-h, top, -h}, {-1, 0, 0});
+  add_quad(s, {-h, top, h}, {h, top, h}, {h, top, -h}, {-h, top, -h}, {0, 1, 0});
+  add_quad(s, {-h, 0, h}, {h, 0, h}, {h, top, h}, {-h, top, h}, {0, 0, 1});
+  add_quad(s, {h, 0, -h}, {-h, 0, -h}, {-h, top, -h}, {h, top, -h}, {0, 0, -1});
+  return finish(s);
 }
 
 // The ground alone: nothing is in the way, so the rays give VIS = 1 and the maps nearly so
@@ -315,6 +371,19 @@ TEST_F(GpuTest, RayTracedShadingPutsTheSunsShadowWhereTheMapsDo) {
   ASSERT_GT(covered, 1000u);
   EXPECT_GT(dark, 50u);  // the part of the roof's shadow the camera sees past its edge
   EXPECT_LT(differing, covered / 50);
+}
+
+// Under two and four lights each region is a half or a quarter of the sky, and a thin
+// pole's shadow spreads over dozens of map texels, wider than the filter's taps are apart
+// and capped at its widest width. Its shape must still follow the traced one (measured:
+// 3.6 and 2.0 %; 4.0 and 2.3 % with one tap pattern for every pixel, which draws copies).
+TEST_F(GpuTest, AThinPolesSoftShadowUnderFewLightsFollowsTheTracedShape) {
+  const pem::Camera camera{{0, 2.2, 0.6}, {0, 0, 0.3}, {0, 1, 0}, 50};
+  for (const auto& [lights, bound] : {std::pair{2u, 0.045}, std::pair{4u, 0.025}}) {
+    const auto shaded = shade_both_ways(gpu(), ground_with_pole(), pem::testing::smooth_probe(128), camera, lights,
+                                        {.size = 256, .map_size = 512, .soft = true}, 128);
+    EXPECT_LT(shape_difference(shaded, 4), bound) << lights << " lights";
+  }
 }
 
 TEST_F(GpuTest, RenderJobWithRayTracedVisibilityBuildsNoShadowMapsAndSaysSo) {

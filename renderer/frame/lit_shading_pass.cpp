@@ -23,19 +23,7 @@
 namespace pem {
 namespace {
 
-// The shadow filter's taps of a 2D Gaussian of unit variance per axis (golden-angle spiral,
-// radii at the Rayleigh quantiles; shade_lit.comp's kOuterTap); the filter's are the
-// search's turned by 1.3 rad.
-constexpr double kFilterTurn = 1.3;
-
-glm::dvec2 gaussian_tap(uint32_t i, double turn) {
-  const double r = std::sqrt(-2.0 * std::log(1.0 - (i + 0.5) / kShadowTaps));
-  const double a = i * 2.39996323 + turn;
-  return r * glm::dvec2(std::cos(a), std::sin(a));
-}
-
-// A light's frame for the shadow filter. The direction each filter tap stands for is the
-// same for every pixel, so it is computed once here rather than per pixel and light.
+// A light's frame for the shadow filter.
 LightFrame light_frame(const ShadowFrame& f, double spread) {
   LightFrame lf{};
   lf.right = glm::vec3(f.right);
@@ -46,31 +34,20 @@ LightFrame light_frame(const ShadowFrame& f, double spread) {
   lf.inv_depth_range = float(1.0 / f.depth_range);
   lf.origin = glm::vec3(f.origin);
   lf.spread = float(spread);
-  const double sigma = spread * 0.70710678;  // per axis
-  for (uint32_t i = 0; i < kShadowTaps; ++i) {
-    const glm::dvec2 t = gaussian_tap(i, kFilterTurn);
-    const glm::dvec3 d = -f.forward + std::tan(std::clamp(sigma * t.x, -1.4, 1.4)) * f.right +
-                         std::tan(std::clamp(sigma * t.y, -1.4, 1.4)) * f.up;
-    lf.tap_directions[i] = glm::vec4(glm::vec3(glm::normalize(d)), 0.0f);
-  }
   return lf;
 }
 
-// The shadow filter's buffer: the taps, the maps' pyramid layout (none: levels 0), then
-// each light's frame.
+// The shadow filter's buffer: the maps' pyramid layout (none: levels 0), then each
+// light's frame.
 Expected<gpu::Buffer> upload_light_frames(gpu::Context& ctx, const ShadowMaps& maps, bool depth_bounds) {
-  std::array<ShadowTap, kShadowTaps> taps;
-  for (uint32_t i = 0; i < kShadowTaps; ++i)
-    taps[i] = {glm::vec2(gaussian_tap(i, 0.0)), glm::vec2(gaussian_tap(i, kFilterTurn))};
   std::vector<LightFrame> lights;
   for (size_t i = 0; i < maps.frames.size(); ++i)
     lights.push_back(light_frame(maps.frames[i], i < maps.spread.size() ? maps.spread[i] : 0.0));
   PEM_TRY(buffer, gpu::Buffer::create(ctx, kLightFramesOffset + lights.size() * sizeof(LightFrame)));
-  PEM_CHECK(buffer.upload(std::span<const ShadowTap>(taps)));
   DepthBoundsLayout layout{};
   if (depth_bounds && !maps.depths.empty() && maps.bounds.size() == maps.depths.size())
     layout = depth_bounds_layout(maps.size);
-  PEM_CHECK(buffer.upload(std::as_bytes(std::span<const DepthBoundsLayout>(&layout, 1)), kDepthBoundsOffset));
+  PEM_CHECK(buffer.upload(std::as_bytes(std::span<const DepthBoundsLayout>(&layout, 1))));
   if (!lights.empty()) PEM_CHECK(buffer.upload(std::as_bytes(std::span<const LightFrame>(lights)), kLightFramesOffset));
   return buffer;
 }
