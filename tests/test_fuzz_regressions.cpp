@@ -1,9 +1,13 @@
 // Inputs the fuzz targets (fuzz/) found crashing, kept as tests of the fix.
+#include <array>
+#include <cstdint>
 #include <filesystem>
+#include <limits>
 
 #include <gtest/gtest.h>
 
 #include "image/image_io.hpp"
+#include "image/memory_reader.hpp"
 #include "scene/gltf_import.hpp"
 
 namespace {
@@ -58,6 +62,34 @@ TEST(FuzzRegressions, AnExrFixedSizeAttributeDeclaringAnotherSizeIsRefused) {
   EXPECT_NE(probe.error().message.find("attribute 'di?playWindow' of type box2i declares 10 bytes, not 16"),
             std::string::npos)
       << probe.error().message;
+}
+
+// A chunk table whose offsets lie before the file's start: OpenImageIO's memory reader
+// checked a read's end as offset + size, which wrapped, and copied from before its buffer
+// (a heap overflow ASan found in fuzz_probe). Reads outside the bytes now read nothing.
+TEST(FuzzRegressions, AnExrWhoseChunkOffsetsLieOutsideTheFileIsRefused) {
+  auto probe = pem::read_probe(kData / "exr-chunk-offset-outside-file.exr");
+  ASSERT_FALSE(probe.ok());
+  EXPECT_EQ(probe.error().code, pem::ErrorCode::InvalidArgument);
+  EXPECT_NE(probe.error().message.find("Unexpected end of file"), std::string::npos) << probe.error().message;
+}
+
+TEST(MemoryReader, ReadsOutsideTheBytesReadNothingAndReadsAcrossTheEndStopAtIt) {
+  const std::array<uint8_t, 4> bytes{1, 2, 3, 4};
+  pem::MemoryReader reader(bytes);
+  std::array<uint8_t, 8> out{};
+  EXPECT_EQ(reader.pread(out.data(), 1, -1), 0u);
+  EXPECT_EQ(reader.pread(out.data(), 1, 4), 0u);
+  EXPECT_EQ(reader.pread(out.data(), 1, std::numeric_limits<int64_t>::max()), 0u);
+  EXPECT_EQ(reader.pread(out.data(), std::numeric_limits<size_t>::max(), 1), 3u);
+  EXPECT_EQ(out[0], 2);
+  EXPECT_EQ(out[2], 4);
+  ASSERT_TRUE(reader.seek(3));
+  EXPECT_EQ(reader.read(out.data(), 8), 1u);
+  EXPECT_EQ(out[0], 4);
+  EXPECT_EQ(reader.read(out.data(), 8), 0u);
+  ASSERT_TRUE(reader.seek(-2));
+  EXPECT_EQ(reader.read(out.data(), 8), 0u);
 }
 
 }  // namespace

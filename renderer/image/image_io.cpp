@@ -12,6 +12,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include "image/exr_preflight.hpp"
+#include "image/memory_reader.hpp"
 #include "image/rgbe_reader.hpp"
 #include "probe/equirect.hpp"
 
@@ -93,7 +94,7 @@ Expected<FilePixels> read_pixels(OIIO::ImageInput& in, const std::string& name) 
 
 Expected<FilePixels> decode_exr(std::span<const uint8_t> bytes, const std::string& name) {
   PEM_CHECK(check_exr_attribute_sizes(bytes, name));
-  OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
+  MemoryReader proxy(bytes);
   // Created by format name, so OpenImageIO neither touches the file system nor
   // tries its other readers on the bytes.
   auto in = OIIO::ImageInput::create("openexr");

@@ -192,6 +192,12 @@ def probes(c):
     short_box = exr(16, 8).replace(b"displayWindow\0box2i\0" + struct.pack("<i", 16),
                                    b"displayWindow\0box2i\0" + struct.pack("<i", 10), 1)
     c.add("short-box2i.exr", short_box, "probe", "OpenEXR box2i attribute declared 10 bytes long")
+    # The chunk table follows the header: 8 offsets, then 8 rows of 8 + 3 x 16 floats.
+    good_rows = exr(16, 8)
+    table = len(good_rows) - 8 * (8 + 3 * 16 * 4) - 8 * 8
+    for name, offset, fault in [("chunk-offset-before-file.exr", -1, "OpenEXR chunk offset before the file's start"),
+                                ("chunk-offset-past-file.exr", 2**62, "OpenEXR chunk offset past the file's end")]:
+        c.add(name, good_rows[:table] + struct.pack("<q", offset) + good_rows[table + 8:], "probe", fault)
     c.add("negative-window.exr", exr(16, 8, data_window=(10, 10, 0, 0)), "probe", "OpenEXR data window with max < min")
     c.add("huge-negative-window.exr", exr(16, 8, data_window=(-2**31, -2**31, 2**31 - 1, 2**31 - 1)), "probe",
           "OpenEXR data window spanning the whole int range")
