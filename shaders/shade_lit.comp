@@ -139,11 +139,17 @@ struct BlendTaps {
   uint cloud_x0, cloud_width, cloud_y0, cloud_y1;
 };
 
-// pem_cloud_tap: golden-angle spiral, radii at the Rayleigh quantiles.
+// Tap i of n of a 2D Gaussian of unit variance per axis: a golden-angle spiral with radii at
+// the Rayleigh quantiles, turned by `turn`. The outermost of n lies at sqrt(2 ln 2n).
+vec2 gaussian_tap(uint i, uint n, float turn) {
+  float radius = sqrt(-2.0 * log(1.0 - (float(i) + 0.5) / float(n)));
+  float a = float(i) * 2.39996323 + turn;
+  return radius * vec2(cos(a), sin(a));
+}
+
+// pem_cloud_tap: the same spiral, unturned.
 LevelTaps cloud_tap(BlendTaps bt, uint i) {
-  float radius = sqrt(-2.0 * log(1.0 - (float(i) + 0.5) / float(kCloudTaps)));
-  float a = float(i) * 2.39996323;
-  vec2 t = radius * bt.sigma * vec2(cos(a), sin(a));
+  vec2 t = bt.sigma * gaussian_tap(i, kCloudTaps, 0.0);
   return level_taps(bt.lower.level_index, direction_to_uv(normalize(bt.r + bt.e1 * t.x + bt.e2 * t.y)));
 }
 
@@ -201,14 +207,6 @@ vec3 blended_sample(uint light, BlendTaps b) {
     a = pem_sample(light, b.lower);
   }
   return b.t > 0.0 ? mix(a, pem_sample(light, b.upper), b.t) : a;
-}
-
-// Tap i of n of a 2D Gaussian of unit variance per axis: a golden-angle spiral with radii at
-// the Rayleigh quantiles, turned by `turn`. The outermost of n lies at sqrt(2 ln 2n).
-vec2 gaussian_tap(uint i, uint n, float turn) {
-  float radius = sqrt(-2.0 * log(1.0 - (float(i) + 0.5) / float(n)));
-  float a = float(i) * 2.39996323 + turn;
-  return radius * vec2(cos(a), sin(a));
 }
 
 // The blocker search: 12 taps, the outermost at sqrt(2 ln 24).
