@@ -24,17 +24,17 @@ endif()
 # Instrumented runs preload a dlclose that unloads nothing into the tests and every process
 # they start (tests/sanitizer/keep_libraries_loaded.cpp says why). Itself uninstrumented,
 # so that an uninstrumented program the tests start loads it as well.
-set(pem_test_preload "")
+set(pem_test_preload "")  # property-value pairs, empty when not instrumented
 if(PEM_SANITIZE)
   add_library(pem_keep_libraries_loaded SHARED sanitizer/keep_libraries_loaded.cpp)
   target_compile_options(pem_keep_libraries_loaded PRIVATE -fno-sanitize=all)
   target_link_options(pem_keep_libraries_loaded PRIVATE -fno-sanitize=all)
   add_dependencies(pem_tests pem_keep_libraries_loaded)
-  set(pem_test_preload "LD_PRELOAD=set:${CMAKE_CURRENT_BINARY_DIR}/libpem_keep_libraries_loaded.so")
+  set(pem_test_preload ENVIRONMENT_MODIFICATION "LD_PRELOAD=set:${CMAKE_CURRENT_BINARY_DIR}/libpem_keep_libraries_loaded.so")
 endif()
 gtest_discover_tests(pem_tests
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-  PROPERTIES ENVIRONMENT "PEM_VALIDATION=1" ENVIRONMENT_MODIFICATION "${pem_test_preload}" TIMEOUT ${pem_test_timeout}
+  PROPERTIES ENVIRONMENT "PEM_VALIDATION=1" ${pem_test_preload} TIMEOUT ${pem_test_timeout}
   DISCOVERY_TIMEOUT 60)
 
 # Debian's python3-matplotlib belongs to Debian's interpreter; a python3 earlier on PATH

@@ -16,4 +16,4 @@ add_test(NAME bad_input.command_line_refuses_each_with_its_exit_code
 set_tests_properties(bad_input.service_refuses_each_with_a_4xx_and_stays_healthy
                      bad_input.command_line_refuses_each_with_its_exit_code
                      PROPERTIES FIXTURES_REQUIRED pem_bad_corpus TIMEOUT 600
-                     ENVIRONMENT_MODIFICATION "${pem_test_preload}")
+                     ${pem_test_preload})

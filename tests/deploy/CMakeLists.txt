@@ -17,7 +17,7 @@ add_test(NAME deploy.systemd_unit_verifies
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_systemd_unit.sh $<TARGET_FILE:pemrender>)
 
 set_tests_properties(deploy.fleet_behind_nginx PROPERTIES TIMEOUT 240
-                     ENVIRONMENT_MODIFICATION "${pem_test_preload}"
+                     ${pem_test_preload}
                      # Four service processes at once: not beside the other heavy tests.
                      RUN_SERIAL TRUE)
 set_tests_properties(deploy.runtime_packages_cover_the_binary deploy.kubernetes_manifests_validate
