@@ -8,3 +8,5 @@ target_link_libraries(pem_cli PUBLIC pem_renderer pem_api pem_server CLI11::CLI1
 add_executable(pemrender main.cpp)
 target_link_libraries(pemrender PRIVATE pem_cli pem_warnings)
 target_compile_definitions(pem_cli PRIVATE PEM_VERSION="${PROJECT_VERSION}")
+# Parsed once, not per file (about 2.5 s a file each).
+target_precompile_headers(pem_cli PRIVATE <nlohmann/json.hpp> <CLI/CLI.hpp>)

@@ -24,6 +24,8 @@ if(BUILD_TESTING)
     add_test(NAME fuzz.${target}_for_a_minute
              COMMAND ${CMAKE_COMMAND} -E env PEM_FUZZ_BUILD=${CMAKE_BINARY_DIR} fuzz/run_fuzz.sh 60 1 ${target}
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-    set_tests_properties(fuzz.${target}_for_a_minute PROPERTIES FIXTURES_REQUIRED fuzz_seeds TIMEOUT 300)
+    set_tests_properties(fuzz.${target}_for_a_minute PROPERTIES FIXTURES_REQUIRED fuzz_seeds TIMEOUT 300
+                         # A minute each, known up front: started early, not left for the tail.
+                         COST 60)
   endforeach()
 endif()

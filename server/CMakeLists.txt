@@ -18,3 +18,5 @@ add_library(pem_server STATIC ${server_sources} ${web_assets_data})
 target_include_directories(pem_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pem_server PUBLIC pem_api PkgConfig::HTTPLIB Threads::Threads PRIVATE ZLIB::ZLIB pem_warnings)
 target_compile_definitions(pem_server PRIVATE PEM_VERSION="${PROJECT_VERSION}")
+# Parsed once, not per file (2 to 2.5 s a file each).
+target_precompile_headers(pem_server PRIVATE <nlohmann/json.hpp> <httplib.h>)

@@ -1,10 +1,11 @@
-include(GoogleTest)
 file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER test_sources EXCLUDE REGEX "/sanitizer/")
 add_executable(pem_tests ${test_sources})
 # Files in subfolders (extremes/) include the shared test headers.
 target_include_directories(pem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pem_tests PRIVATE pem_renderer pem_api pem_cli pem_server pem_warnings GTest::gtest pem_oiio)
+# Parsed once, not per file (1.4 s and 2.5 s a file).
+target_precompile_headers(pem_tests PRIVATE <gtest/gtest.h> <nlohmann/json.hpp>)
 # The service tests run `pemrender serve` as a process too.
 add_dependencies(pem_tests pemrender)
 target_compile_definitions(pem_tests PRIVATE PEMRENDER_BINARY="$<TARGET_FILE:pemrender>")
@@ -32,10 +33,29 @@ if(PEM_SANITIZE)
   add_dependencies(pem_tests pem_keep_libraries_loaded)
   set(pem_test_preload ENVIRONMENT_MODIFICATION "LD_PRELOAD=set:${CMAKE_CURRENT_BINARY_DIR}/libpem_keep_libraries_loaded.so")
 endif()
-gtest_discover_tests(pem_tests
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-  PROPERTIES ENVIRONMENT "PEM_VALIDATION=1" ${pem_test_preload} TIMEOUT ${pem_test_timeout}
-  DISCOVERY_TIMEOUT 60)
+# One CTest test per suite, large suites in parts (cmake/gtest_shards.cmake says why).
+set(pem_test_properties ENVIRONMENT "PEM_VALIDATION=1" ${pem_test_preload} TIMEOUT ${pem_test_timeout})
+list(JOIN pem_test_properties "|" pem_test_properties)
+set(pem_tests_ctest_file ${CMAKE_CURRENT_BINARY_DIR}/pem_tests_shards.cmake)
+add_custom_command(TARGET pem_tests POST_BUILD
+  COMMAND ${CMAKE_COMMAND}
+          -D TEST_EXECUTABLE=$<TARGET_FILE:pem_tests>
+          -D CTEST_FILE=${pem_tests_ctest_file}
+          -D SHARD_SIZE=12
+          -D SLOW_SUITES=ReferenceTracerCases/ReferenceTracerAgainstCycles
+          -D WORKING_DIRECTORY=${PROJECT_SOURCE_DIR}
+          "-DTEST_PROPERTIES=${pem_test_properties}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/gtest_shards.cmake
+  VERBATIM)
+# A change to how the cases are sharded relinks the binary, which lists them again.
+set_property(TARGET pem_tests APPEND PROPERTY LINK_DEPENDS ${PROJECT_SOURCE_DIR}/cmake/gtest_shards.cmake)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/pem_tests_include.cmake
+  "if(EXISTS [=[${pem_tests_ctest_file}]=])\n"
+  "  include([=[${pem_tests_ctest_file}]=])\n"
+  "else()\n"
+  "  add_test(pem_tests_NOT_BUILT pem_tests_NOT_BUILT)\n"
+  "endif()\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/pem_tests_include.cmake)
 
 # Debian's python3-matplotlib belongs to Debian's interpreter; a python3 earlier on PATH
 # (pyenv, a virtualenv) may lack it, so /usr/bin is looked in first.

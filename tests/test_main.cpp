@@ -14,11 +14,26 @@ std::unique_ptr<gpu::Context> g_context;
 std::string g_error;
 bool g_tried = false;
 
+// The Vulkan loader unloads the layer and the driver with each instance, and the driver's
+// static allocations would then look leaked to LeakSanitizer: their roots lived in the
+// unmapped library. Kept mapped, they stay reachable. Where either library is absent this
+// does nothing. Done on the first context, not at start: loading the driver (and LLVM)
+// costs a case that needs no GPU most of its run.
+void keep_vulkan_libraries_loaded() {
+  static const bool loaded = [] {
+    dlopen("libVkLayer_khronos_validation.so", RTLD_NOW | RTLD_NODELETE);
+    dlopen("libvulkan_lvp.so", RTLD_NOW | RTLD_NODELETE);
+    return true;
+  }();
+  (void)loaded;
+}
+
 }  // namespace
 
 gpu::Context* shared_gpu() {
   if (!g_tried) {
     g_tried = true;
+    keep_vulkan_libraries_loaded();
     auto ctx = gpu::Context::create(gpu::context_options_from_environment());
     if (ctx.ok())
       g_context = std::move(ctx).value();
@@ -46,6 +61,7 @@ void GpuTest::TearDown() {
 }
 
 void CappedGpuTest::open_capped(VkDeviceSize range) {
+  keep_vulkan_libraries_loaded();
   auto options = gpu::context_options_from_environment();
   options.max_storage_buffer_range = range;
   auto ctx = gpu::Context::create(options);
@@ -69,12 +85,6 @@ void CappedGpuTest::TearDown() {
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
-  // The Vulkan loader unloads the layer and the driver with each instance, and the
-  // driver's static allocations would then look leaked to LeakSanitizer: their roots
-  // lived in the unmapped library. Kept mapped, they stay reachable. Where either
-  // library is absent this does nothing.
-  dlopen("libVkLayer_khronos_validation.so", RTLD_NOW | RTLD_NODELETE);
-  dlopen("libvulkan_lvp.so", RTLD_NOW | RTLD_NODELETE);
   const int result = RUN_ALL_TESTS();
   pem::testing::g_context.reset();
   return result;

@@ -15,5 +15,5 @@ add_test(NAME bad_input.command_line_refuses_each_with_its_exit_code
                  --pemrender $<TARGET_FILE:pemrender> --corpus ${pem_bad_corpus} --skip-service --cli-every 8 --jobs 2)
 set_tests_properties(bad_input.service_refuses_each_with_a_4xx_and_stays_healthy
                      bad_input.command_line_refuses_each_with_its_exit_code
-                     PROPERTIES FIXTURES_REQUIRED pem_bad_corpus TIMEOUT 600
+                     PROPERTIES FIXTURES_REQUIRED pem_bad_corpus TIMEOUT 600 COST 30
                      ${pem_test_preload})

@@ -8,4 +8,4 @@ add_test(NAME WebPage.UploadsRendersComparesAndShowsErrorsInABrowser
                  ${PROJECT_SOURCE_DIR}/../shared/assets ${CMAKE_CURRENT_BINARY_DIR})
 # 77: ../shared or chromium is absent, said so on stderr.
 set_tests_properties(WebPage.UploadsRendersComparesAndShowsErrorsInABrowser
-                     PROPERTIES TIMEOUT 240 SKIP_RETURN_CODE 77 ENVIRONMENT "PEM_VALIDATION=1")
+                     PROPERTIES TIMEOUT 240 COST 30 SKIP_RETURN_CODE 77 ENVIRONMENT "PEM_VALIDATION=1")
