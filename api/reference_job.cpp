@@ -24,7 +24,12 @@ ReferenceShading reference_shading(const RenderRequest& r, const MaterialShading
   ReferenceShading s;
   s.material = reference_material(material.rule);
   if (material.rule == MaterialRule::Uniform) s.glossiness = material.glossiness;
-  s.model = r.reference_model == ReferenceModel::Pem ? pem::ReferenceModel::Pem : pem::ReferenceModel::Gltf;
+  switch (r.reference_model) {
+    case ReferenceModel::Gltf: s.model = pem::ReferenceModel::Gltf; break;
+    case ReferenceModel::GltfPlainDiffuse: s.model = pem::ReferenceModel::GltfPlainDiffuse; break;
+    case ReferenceModel::PemExactWeights: s.model = pem::ReferenceModel::PemExactWeights; break;
+    case ReferenceModel::Pem: s.model = pem::ReferenceModel::Pem; break;
+  }
   s.background = r.background;
   s.background_colour = r.background_colour;
   return s;

@@ -194,7 +194,10 @@ Expected<RenderRequest> parse_render_request(const json& j, const RequestLimits&
   }
   if (j.contains("reference_model")) {
     PEM_TRY(m, choice<ReferenceModel>(j["reference_model"], ".reference_model",
-                                      {{"gltf", ReferenceModel::Gltf}, {"pem", ReferenceModel::Pem}}));
+                                      {{"gltf", ReferenceModel::Gltf},
+                                       {"gltf_plain_diffuse", ReferenceModel::GltfPlainDiffuse},
+                                       {"pem_exact_weights", ReferenceModel::PemExactWeights},
+                                       {"pem", ReferenceModel::Pem}}));
     r.reference_model = m;
   }
   if (j.contains("visibility")) {

@@ -13,7 +13,7 @@ Expected<DecodedProbe> load_probe(const std::string& probe) {
     p.image = make_default_sky();
     p.info.width = p.image.width;
     p.info.height = p.image.height;
-    p.info.notes.push_back("probe: built-in procedural sky with a sun");
+    p.info.notes.emplace_back("probe: built-in procedural sky with a sun");
     PEM_CHECK(measure_probe(p.image, p.info));
     return p;
   }

@@ -53,6 +53,27 @@ TEST(GltfBrdf, IsReciprocal) {
   }
 }
 
+// The renderer's split keeps the diffuse whole (ReferenceModel::GltfPlainDiffuse): it is the
+// specification's BRDF plus what Fresnel took from the diffuse, (1 − metallic) c/π F(v·h) cos.
+TEST(GltfBrdf, APlainDiffuseAddsBackWhatFresnelTookFromTheDiffuse) {
+  pem::reference::Pcg32 rng(9, 0, 0);
+  const auto uniform = [&] { return rng.next() / 4294967296.0; };
+  for (int k = 0; k < 200; ++k) {
+    const auto upper_dir = [&] {
+      const double c = 0.02 + 0.98 * uniform(), phi = 2 * kPi * uniform(), s = std::sqrt(1 - c * c);
+      return Direction{s * std::cos(phi), s * std::sin(phi), c};
+    };
+    const Direction v = upper_dir(), l = upper_dir();
+    GltfSurface s{{0.9, 0.5, 0.2}, uniform(), 0.05 + 0.95 * uniform(), {0, 0, 1}};
+    const glm::dvec3 dimmed = pem::reference::gltf_brdf_cos(s, v, l);
+    s.diffuse_under_fresnel = false;
+    const glm::dvec3 plain = pem::reference::gltf_brdf_cos(s, v, l);
+    const double f = pem::reference::schlick_fresnel(glm::dvec3(0.04), glm::dot(v, glm::normalize(v + l))).x;
+    const glm::dvec3 taken = (1.0 - s.metallic) * s.base_color / kPi * f * l.z;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(plain[c] - dimmed[c], taken[c], 1e-12);
+  }
+}
+
 // The estimator (GGX visible-normal and cosine sampling with the environment's, by MIS)
 // against a plain quadrature of the same closed form; the closed form at roughness 1, where
 // D = 1/π and V = 1/(2(n·l + n·v)), against its integral by hand, E(μ) = 1 − μ ln(1 + 1/μ)

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "exact_split_sum.hpp"
 #include "gltf_brdf.hpp"
 #include "sample_sequence.hpp"
 #include "test_furnace.hpp"
@@ -197,6 +198,39 @@ TEST(GltfBrdfTables, NoMetalAndNoDielectricSpecularLayerReflectsMoreThanItReceiv
             << "mu " << mu << " roughness " << roughness;
       }
     }
+}
+
+// The computed split-sum terms the decomposition weights the renderer's lobes with
+// (ReferenceModel::PemExactWeights): their sum is Cycles' E, the terms apart three.js's
+// LUT, each within the table's own precision plus the quadrature's (5e-4) and the bilinear
+// interpolation's between its 32 × 32 nodes.
+constexpr double kExactSplitSumPrecision = 1e-3;
+
+TEST(ExactSplitSum, SumIsCyclesGgxE) {
+  Worst worst;
+  for (const CyclesEntry& c : kCyclesGgxE) {
+    const double mu = c.y / 31.0, roughness = c.x / 31.0;
+    const glm::dvec2 ab = pem::reference::exact_split_sum(mu, roughness);
+    worst.add(ab.x + ab.y, c.e, 1e-4 + kExactSplitSumPrecision);
+    EXPECT_NEAR(ab.x + ab.y, c.e, 1e-4 + kExactSplitSumPrecision) << "mu " << mu << " roughness " << roughness;
+  }
+  worst.report("exact split sum against Cycles E");
+}
+
+TEST(ExactSplitSum, TermsAreThreeJsDfgLut) {
+  Worst worst_scale, worst_bias;
+  for (const DfgTexel& t : kThreeDfg) {
+    const double mu = texel_mu(t), roughness = texel_roughness(t);
+    const glm::dvec2 ab = pem::reference::exact_split_sum(mu, roughness);
+    const double scale_bound = scale_precision(mu) + kExactSplitSumPrecision;
+    const double bias_bound = kBiasPrecision + kExactSplitSumPrecision;
+    worst_scale.add(ab.x, half_to_double(t.scale), scale_bound);
+    worst_bias.add(ab.y, half_to_double(t.bias), bias_bound);
+    EXPECT_NEAR(ab.x, half_to_double(t.scale), scale_bound) << "mu " << mu << " roughness " << roughness;
+    EXPECT_NEAR(ab.y, half_to_double(t.bias), bias_bound) << "mu " << mu << " roughness " << roughness;
+  }
+  worst_scale.report("exact split sum scale against three.js");
+  worst_bias.report("exact split sum bias against three.js");
 }
 
 }  // namespace

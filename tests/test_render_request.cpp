@@ -112,6 +112,22 @@ TEST(RenderRequest, EverySharedReferenceCaseParses) {
 
 namespace {
 
+TEST(RenderRequest, ReferenceModelNamesEachStepOfTheDecomposition) {
+  const std::pair<const char*, pem::api::ReferenceModel> names[] = {
+      {"gltf", pem::api::ReferenceModel::Gltf},
+      {"gltf_plain_diffuse", pem::api::ReferenceModel::GltfPlainDiffuse},
+      {"pem_exact_weights", pem::api::ReferenceModel::PemExactWeights},
+      {"pem", pem::api::ReferenceModel::Pem}};
+  for (const auto& [name, model] : names) {
+    auto r = pem::api::parse_render_request_text(std::string(R"({"reference_model": ")") + name + "\"}");
+    ASSERT_TRUE(r.ok()) << name << ": " << r.error().message;
+    EXPECT_EQ(r->reference_model, model) << name;
+  }
+  auto wrong = pem::api::parse_render_request_text(R"({"reference_model": "ggx"})");
+  ASSERT_FALSE(wrong.ok());
+  EXPECT_NE(wrong.error().message.find("reference_model"), std::string::npos) << wrong.error().message;
+}
+
 TEST(RenderRequest, LightSplitDefaultsToTheVarianceMinimisingCut) {
   auto r = parse_render_request_text("{}");
   ASSERT_TRUE(r.ok());
