@@ -26,8 +26,7 @@ ReferenceShading reference_shading(const RenderRequest& r, const MaterialShading
   if (material.rule == MaterialRule::Uniform) s.glossiness = material.glossiness;
   switch (r.reference_model) {
     case ReferenceModel::Gltf: s.model = pem::ReferenceModel::Gltf; break;
-    case ReferenceModel::GltfPlainDiffuse: s.model = pem::ReferenceModel::GltfPlainDiffuse; break;
-    case ReferenceModel::PemExactWeights: s.model = pem::ReferenceModel::PemExactWeights; break;
+    case ReferenceModel::GltfAveragedDiffuse: s.model = pem::ReferenceModel::GltfAveragedDiffuse; break;
     case ReferenceModel::Pem: s.model = pem::ReferenceModel::Pem; break;
   }
   s.background = r.background;

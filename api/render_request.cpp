@@ -195,8 +195,7 @@ Expected<RenderRequest> parse_render_request(const json& j, const RequestLimits&
   if (j.contains("reference_model")) {
     PEM_TRY(m, choice<ReferenceModel>(j["reference_model"], ".reference_model",
                                       {{"gltf", ReferenceModel::Gltf},
-                                       {"gltf_plain_diffuse", ReferenceModel::GltfPlainDiffuse},
-                                       {"pem_exact_weights", ReferenceModel::PemExactWeights},
+                                       {"gltf_averaged_diffuse", ReferenceModel::GltfAveragedDiffuse},
                                        {"pem", ReferenceModel::Pem}}));
     r.reference_model = m;
   }

@@ -27,9 +27,9 @@ enum class MaterialOverride { None, Lambert, Mirror };
 enum class VisibilitySource { ShadowMaps, RayTraced };
 // What "quality": "reference" integrates for materials without an override: the glTF 2.0
 // specification's BRDF ("gltf"), or the PEM renderer's own lobes ("pem"), which leaves only
-// the PEM method's error in a comparison (docs/materials.md); "gltf_plain_diffuse" and
-// "pem_exact_weights" are the steps between (pem::ReferenceModel), for the decomposition.
-enum class ReferenceModel { Gltf, GltfPlainDiffuse, PemExactWeights, Pem };
+// the PEM method's error in a comparison (docs/materials.md); "gltf_averaged_diffuse" is the
+// step between (pem::ReferenceModel), for the decomposition.
+enum class ReferenceModel { Gltf, GltfAveragedDiffuse, Pem };
 
 struct OutputOptions {
   ImageFormat format = ImageFormat::Png;

@@ -6,6 +6,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "shading/material_model.hpp"
+
 namespace pem::reference {
 namespace {
 
@@ -58,7 +60,7 @@ glm::dvec3 gltf_brdf_cos(const GltfSurface& s, const Direction& v, const Directi
   const glm::dvec3 diffuse = s.base_color / kPi;
   // fresnel_mix(ior 1.5, base = diffuse, layer = specular) and conductor_fresnel(baseColor, specular).
   const double f_dielectric = schlick_fresnel(glm::dvec3(0.04), v_dot_h).x;
-  const double diffuse_share = s.diffuse_under_fresnel ? 1.0 - f_dielectric : 1.0;
+  const double diffuse_share = s.averaged_diffuse ? diffuse_under_fresnel(n_dot_v) : 1.0 - f_dielectric;
   const glm::dvec3 dielectric = diffuse * diffuse_share + glm::dvec3(specular * f_dielectric);
   const glm::dvec3 metal = schlick_fresnel(s.base_color, v_dot_h) * specular;
   return (dielectric * (1.0 - s.metallic) + metal * s.metallic) * n_dot_l;

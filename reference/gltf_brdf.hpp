@@ -16,9 +16,10 @@ struct GltfSurface {
   double metallic = 1.0;
   double roughness = 1.0;            // perceptual, in [0, 1]; α = roughness²
   Direction normal{0.0, 0.0, 1.0};   // the shading normal (normal map applied)
-  // fresnel_mix dims the diffuse by 1 − F(v·h); false keeps it whole, as the renderer's
-  // two terms do (ReferenceModel::GltfPlainDiffuse).
-  bool diffuse_under_fresnel = true;
+  // fresnel_mix dims the diffuse by 1 − F(v·h) per direction; averaged, by that factor's
+  // cosine-weighted mean at the view, as the renderer's diffuse weight is
+  // (ReferenceModel::GltfAveragedDiffuse).
+  bool averaged_diffuse = false;
 };
 
 // The least α: below roughness 0.01 the lobe stays this wide, about 1e-4 rad, which reads a

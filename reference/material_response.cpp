@@ -4,7 +4,6 @@
 
 #include <glm/geometric.hpp>
 
-#include "exact_split_sum.hpp"
 #include "scene/texture_sampler.hpp"
 #include "shading/material_model.hpp"
 
@@ -45,14 +44,9 @@ SurfaceResponse surface_response(const Scene& scene, const SurfacePoint& point, 
   const glm::vec4 mr = sample_texture_ref(scene, m.metallic_roughness_texture, point.uv0, point.uv1);
   const double metallic = std::clamp(double(m.metallic_factor * mr.b), 0.0, 1.0);
   const double roughness = std::clamp(double(m.roughness_factor * mr.g), 0.0, 1.0);
-  const double n_dot_v = glm::dot(n, -view);
-  MaterialTerms terms = metallic_roughness_terms(albedo, metallic, roughness, n_dot_v);
-  if (shading.model == ReferenceModel::PemExactWeights) {
-    const glm::dvec2 ab = exact_split_sum(n_dot_v, roughness);
-    terms.specular = glm::mix(glm::dvec3(kDielectricF0), albedo, metallic) * ab.x + ab.y;
-  }
+  const MaterialTerms terms = metallic_roughness_terms(albedo, metallic, roughness, glm::dot(n, -view));
   r.has_gltf = true;
-  r.gltf = GltfSurface{albedo, metallic, roughness, n, shading.model != ReferenceModel::GltfPlainDiffuse};
+  r.gltf = GltfSurface{albedo, metallic, roughness, n, shading.model == ReferenceModel::GltfAveragedDiffuse};
   add_lobe(r, terms.diffuse, n, view, 0.0);
   add_lobe(r, terms.specular, n, view, terms.glossiness.value);
   r.emitted = glm::dvec3(m.emissive_factor) *

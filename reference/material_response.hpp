@@ -23,12 +23,11 @@ struct WeightedLobe {
 
 struct SurfaceResponse {
   glm::dvec3 emitted{0.0};  // emission, or an unlit material's base colour
-  // The renderer's own model: weighted cos^s lobes (ReferenceModel::Pem and PemExactWeights,
-  // and the overrides).
+  // The renderer's own model: weighted cos^s lobes (ReferenceModel::Pem, and the overrides).
   std::array<WeightedLobe, 2> lobes;
   size_t lobe_count = 0;
   // A lit metallic-roughness material's inputs to the glTF BRDF (ReferenceModel::Gltf and
-  // GltfPlainDiffuse).
+  // GltfAveragedDiffuse).
   bool has_gltf = false;
   GltfSurface gltf;
 };

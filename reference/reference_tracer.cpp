@@ -50,7 +50,7 @@ glm::dvec3 estimate(const Job& job, const reference::SurfacePoint& point, const 
                     const Direction& ray, reference::Pcg32& rng) {
   glm::dvec3 value = response.emitted;
   const ReferenceModel model = job.shading->model;
-  if (response.has_gltf && (model == ReferenceModel::Gltf || model == ReferenceModel::GltfPlainDiffuse))
+  if (response.has_gltf && (model == ReferenceModel::Gltf || model == ReferenceModel::GltfAveragedDiffuse))
     return value + reference::brdf_integral(job.lighting, point, response.gltf, -ray, job.half_samples, rng);
   for (size_t i = 0; i < response.lobe_count; ++i) {
     const reference::WeightedLobe& lobe = response.lobes[i];

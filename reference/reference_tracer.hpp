@@ -27,15 +27,10 @@ enum class ReferenceMaterial {
 // What a metallic-roughness material integrates: the glTF 2.0 specification's BRDF
 // (reference/gltf_brdf.hpp), or the PEM renderer's own lobes (cos^s lobes with split-sum
 // weights, docs/materials.md), which isolates the PEM method's error from its material model's.
-// The two between them take one step each from glTF towards the renderer's model, so the
-// material model's error splits into the diffuse/specular split, the lobe's shape and the
-// split-sum weights (docs/materials.md, "Decomposition").
-enum class ReferenceModel {
-  Gltf,
-  GltfPlainDiffuse,  // glTF's, the diffuse not dimmed by the Fresnel weight (the renderer's split)
-  PemExactWeights,   // the renderer's lobes, weighted by GGX's computed split-sum albedo
-  Pem,
-};
+// GltfAveragedDiffuse is the step between: glTF's BRDF with the diffuse dimmed by its
+// average under Fresnel, as the renderer's diffuse weight is, so the material model's error
+// splits into that and the lobes (docs/materials.md, "Decomposition").
+enum class ReferenceModel { Gltf, GltfAveragedDiffuse, Pem };
 
 struct ReferenceShading {
   ReferenceMaterial material = ReferenceMaterial::MetallicRoughness;

@@ -4,7 +4,7 @@
 // shadow map (a soft, radiance-weighted percentage-closer filter), PEM_i the region's stack
 // blended between the two built levels around g.
 // Mode 0, glTF metallic-roughness (shaders/material_model.glsl): baseColor (1 - metallic)
-//   x the g = 0 term around n, plus (F0 A + B) x the term at g(roughness) around r', plus
+//   D(n.v) x the g = 0 term around n, plus (F0 A + B) x the term at g(roughness) around r', plus
 //   emission; unlit materials show their base colour.
 // Mode 1, the overrides: albedo x the term at one uniform g; g = 1 is the mirror, the
 //   probe itself looked up in r, unshadowed.
@@ -12,7 +12,6 @@
 layout(local_size_x = 8, local_size_y = 8) in;
 #include "camera.glsl"
 #include "equirect.glsl"
-#include "material_model.glsl"
 #include "light_frame.glsl"
 #include "pem_level_entry.glsl"
 #include "depth_bounds_params.glsl"
@@ -40,6 +39,8 @@ layout(std430, binding = 11) buffer Frame { vec4 frame[]; };
 layout(std430, binding = 16) readonly buffer TracedVisibility { float traced_visibility[]; };
 // The depth pyramids of this dispatch's maps (renderer/frame/depth_bounds.hpp).
 layout(std430, binding = 17) readonly buffer DepthBounds { DepthPlane bounds[]; };
+#define SPLIT_SUM_BINDING 18
+#include "material_model.glsl"
 
 #include "shade_lit_params.glsl"
 
@@ -436,7 +437,7 @@ void main() {
     return;
   }
   float metallic = s.x, roughness = s.y;
-  vec3 diffuse_weight = base * (1.0 - metallic);
+  vec3 diffuse_weight = base * ((1.0 - metallic) * diffuse_under_fresnel(dot(n, view)));
   vec2 ab = specular_albedo_terms(roughness, dot(n, view));
   vec3 specular_weight = max(mix(vec3(kDielectricF0), base, metallic) * ab.x + ab.y, vec3(0.0));
   float g = glossiness_from_roughness(roughness);

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "gltf_brdf.hpp"
+#include "shading/material_model.hpp"
 #include "random.hpp"
 #include "test_furnace.hpp"
 #include "test_inputs.hpp"
@@ -53,9 +54,10 @@ TEST(GltfBrdf, IsReciprocal) {
   }
 }
 
-// The renderer's split keeps the diffuse whole (ReferenceModel::GltfPlainDiffuse): it is the
-// specification's BRDF plus what Fresnel took from the diffuse, (1 − metallic) c/π F(v·h) cos.
-TEST(GltfBrdf, APlainDiffuseAddsBackWhatFresnelTookFromTheDiffuse) {
+// The renderer's split dims the diffuse by its mean share under Fresnel at the view
+// (ReferenceModel::GltfAveragedDiffuse) instead of by 1 − F(v·h) per direction; the rest of
+// the BRDF is the specification's.
+TEST(GltfBrdf, AnAveragedDiffuseSwapsOnlyTheDiffusesFresnelShare) {
   pem::reference::Pcg32 rng(9, 0, 0);
   const auto uniform = [&] { return rng.next() / 4294967296.0; };
   for (int k = 0; k < 200; ++k) {
@@ -65,12 +67,13 @@ TEST(GltfBrdf, APlainDiffuseAddsBackWhatFresnelTookFromTheDiffuse) {
     };
     const Direction v = upper_dir(), l = upper_dir();
     GltfSurface s{{0.9, 0.5, 0.2}, uniform(), 0.05 + 0.95 * uniform(), {0, 0, 1}};
-    const glm::dvec3 dimmed = pem::reference::gltf_brdf_cos(s, v, l);
-    s.diffuse_under_fresnel = false;
-    const glm::dvec3 plain = pem::reference::gltf_brdf_cos(s, v, l);
+    const glm::dvec3 per_direction = pem::reference::gltf_brdf_cos(s, v, l);
+    s.averaged_diffuse = true;
+    const glm::dvec3 averaged = pem::reference::gltf_brdf_cos(s, v, l);
     const double f = pem::reference::schlick_fresnel(glm::dvec3(0.04), glm::dot(v, glm::normalize(v + l))).x;
-    const glm::dvec3 taken = (1.0 - s.metallic) * s.base_color / kPi * f * l.z;
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(plain[c] - dimmed[c], taken[c], 1e-12);
+    const double share_change = pem::diffuse_under_fresnel(v.z) - (1.0 - f);
+    const glm::dvec3 change = (1.0 - s.metallic) * s.base_color / kPi * share_change * l.z;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(averaged[c] - per_direction[c], change[c], 1e-12);
   }
 }
 

@@ -10,8 +10,8 @@
 
 #include <gtest/gtest.h>
 
-#include "exact_split_sum.hpp"
 #include "gltf_brdf.hpp"
+#include "shading/material_model.hpp"
 #include "sample_sequence.hpp"
 #include "test_furnace.hpp"
 
@@ -200,37 +200,43 @@ TEST(GltfBrdfTables, NoMetalAndNoDielectricSpecularLayerReflectsMoreThanItReceiv
     }
 }
 
-// The computed split-sum terms the decomposition weights the renderer's lobes with
-// (ReferenceModel::PemExactWeights): their sum is Cycles' E, the terms apart three.js's
-// LUT, each within the table's own precision plus the quadrature's (5e-4) and the bilinear
-// interpolation's between its 32 × 32 nodes.
-constexpr double kExactSplitSumPrecision = 1e-3;
+// The renderer's weights (renderer/shading/split_sum_table.cpp, made by
+// scripts/make_split_sum_table.py): the specular terms' sum is Cycles' E, the terms apart
+// three.js's LUT, each within the table's own precision plus the renderer's quadrature
+// (1e-4) and its bilinear interpolation between 32 × 32 nodes; the diffuse's share under
+// Fresnel is the midpoint sum above.
+constexpr double kRendererTablePrecision = 1e-3;
 
-TEST(ExactSplitSum, SumIsCyclesGgxE) {
+TEST(RendererSplitSum, SpecularAlbedoIsCyclesGgxE) {
   Worst worst;
   for (const CyclesEntry& c : kCyclesGgxE) {
     const double mu = c.y / 31.0, roughness = c.x / 31.0;
-    const glm::dvec2 ab = pem::reference::exact_split_sum(mu, roughness);
-    worst.add(ab.x + ab.y, c.e, 1e-4 + kExactSplitSumPrecision);
-    EXPECT_NEAR(ab.x + ab.y, c.e, 1e-4 + kExactSplitSumPrecision) << "mu " << mu << " roughness " << roughness;
+    const glm::dvec2 ab = pem::specular_albedo_terms(roughness, mu);
+    worst.add(ab.x + ab.y, c.e, 1e-4 + kRendererTablePrecision);
+    EXPECT_NEAR(ab.x + ab.y, c.e, 1e-4 + kRendererTablePrecision) << "mu " << mu << " roughness " << roughness;
   }
-  worst.report("exact split sum against Cycles E");
+  worst.report("renderer split sum against Cycles E");
 }
 
-TEST(ExactSplitSum, TermsAreThreeJsDfgLut) {
+TEST(RendererSplitSum, SpecularTermsAreThreeJsDfgLut) {
   Worst worst_scale, worst_bias;
   for (const DfgTexel& t : kThreeDfg) {
     const double mu = texel_mu(t), roughness = texel_roughness(t);
-    const glm::dvec2 ab = pem::reference::exact_split_sum(mu, roughness);
-    const double scale_bound = scale_precision(mu) + kExactSplitSumPrecision;
-    const double bias_bound = kBiasPrecision + kExactSplitSumPrecision;
+    const glm::dvec2 ab = pem::specular_albedo_terms(roughness, mu);
+    const double scale_bound = scale_precision(mu) + kRendererTablePrecision;
+    const double bias_bound = kBiasPrecision + kRendererTablePrecision;
     worst_scale.add(ab.x, half_to_double(t.scale), scale_bound);
     worst_bias.add(ab.y, half_to_double(t.bias), bias_bound);
     EXPECT_NEAR(ab.x, half_to_double(t.scale), scale_bound) << "mu " << mu << " roughness " << roughness;
     EXPECT_NEAR(ab.y, half_to_double(t.bias), bias_bound) << "mu " << mu << " roughness " << roughness;
   }
-  worst_scale.report("exact split sum scale against three.js");
-  worst_bias.report("exact split sum bias against three.js");
+  worst_scale.report("renderer split sum scale against three.js");
+  worst_bias.report("renderer split sum bias against three.js");
+}
+
+TEST(RendererSplitSum, DiffuseShareIsTheQuadratureOfOneMinusFresnel) {
+  for (double mu : {0.02, 0.11, 0.3, 0.5, 0.77, 1.0})
+    EXPECT_NEAR(pem::diffuse_under_fresnel(mu), diffuse_under_fresnel(mu), 5e-4) << "mu " << mu;
 }
 
 }  // namespace

@@ -78,9 +78,15 @@ TEST(MaterialModel, SmoothMetalReflectsItsBaseColourAtNormalIncidence) {
   EXPECT_EQ(t.glossiness.value, 1.0);
 }
 
-TEST(MaterialModel, DielectricKeepsItsDiffuseColourAndFourPercentSpecular) {
+// fresnel_mix leaves the diffuse what the specular layer does not reflect: F ≥ 0.04 in every
+// direction, and only a little more seen head-on.
+TEST(MaterialModel, DielectricKeepsItsDiffuseColourUnderFourPercentSpecular) {
   const auto t = pem::metallic_roughness_terms({0.8, 0.6, 0.4}, 0.0, 0.0, 1.0);
-  EXPECT_EQ(t.diffuse, glm::dvec3(0.8, 0.6, 0.4));
+  const double share = t.diffuse.x / 0.8;
+  EXPECT_NEAR(t.diffuse.y, 0.6 * share, 1e-12);
+  EXPECT_NEAR(t.diffuse.z, 0.4 * share, 1e-12);
+  EXPECT_LE(share, 0.96);
+  EXPECT_GT(share, 0.95);
   EXPECT_NEAR(t.specular.x, 0.04, 0.01);
   EXPECT_EQ(t.specular.x, t.specular.z);  // F0 of a dielectric is grey
 }

@@ -115,8 +115,7 @@ namespace {
 TEST(RenderRequest, ReferenceModelNamesEachStepOfTheDecomposition) {
   const std::pair<const char*, pem::api::ReferenceModel> names[] = {
       {"gltf", pem::api::ReferenceModel::Gltf},
-      {"gltf_plain_diffuse", pem::api::ReferenceModel::GltfPlainDiffuse},
-      {"pem_exact_weights", pem::api::ReferenceModel::PemExactWeights},
+      {"gltf_averaged_diffuse", pem::api::ReferenceModel::GltfAveragedDiffuse},
       {"pem", pem::api::ReferenceModel::Pem}};
   for (const auto& [name, model] : names) {
     auto r = pem::api::parse_render_request_text(std::string(R"({"reference_model": ")") + name + "\"}");

@@ -5,19 +5,19 @@
 For each case (a scene with its own materials, a probe, a camera: the reference cases of
 ../shared/reference/cases without their material override), `pemrender render` makes:
 
-  gltf                the tracer integrating the glTF 2.0 BRDF: the truth;
-  gltf_plain_diffuse  the same, the diffuse not dimmed by Fresnel (the renderer's split);
-  pem_exact_weights   the renderer's cos^s lobes at g(roughness), weighted by GGX's
-                      computed split-sum albedo (the lobe's shape changed);
-  pem                 the renderer's lobes and its analytic split-sum weights;
+  gltf                   the tracer integrating the glTF 2.0 BRDF: the truth;
+  gltf_averaged_diffuse  the same, the diffuse dimmed by its mean share under Fresnel at the
+                         view rather than per direction (the renderer's diffuse weight);
+  pem                    the renderer's model: cos^s lobes at g(roughness) with the split-sum
+                         weights outside the integral;
   draft, balanced, high  the PEM renderer (visibility from shadow maps, prefiltered PEMs);
 
 each step changes one thing, so the error of each against the previous one is that thing's
 share, and against gltf the error so far. Errors over the pixels both cover: relRMSE of
 linear RGB, relRMSE of x/(1+x) (which a few blinding highlights do not dominate), and mean
-HDR-FLIP (`pemrender diff --json`). The tracer's steps share one seed, so a step within
-one estimator (gltf → gltf_plain_diffuse, pem_exact_weights → pem) carries almost no noise;
-the tracer's own noise estimate is printed beside.
+HDR-FLIP (`pemrender diff --json`). The tracer's steps share one seed, so the step within
+one estimator (gltf → gltf_averaged_diffuse) carries almost no noise; the tracer's own noise
+estimate is printed beside.
 
     bench/materials/decompose.py [--pemrender build/cli/pemrender] [--shared ../shared]
         [--cases NAME ...] [--samples 256] [--size 256] [--work DIR] [--json rows.jsonl]
@@ -40,12 +40,11 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
 DEFAULT_CASES = ("spheres_studio", "helmet_venice", "suzanne_apartment", "boxtextured_spiaggia_exr")
-TRACED = ("gltf", "gltf_plain_diffuse", "pem_exact_weights", "pem")
+TRACED = ("gltf", "gltf_averaged_diffuse", "pem")
 PRESETS = ("draft", "balanced", "high")
 STEP_NAMES = {
-    "gltf_plain_diffuse": "diffuse/specular split",
-    "pem_exact_weights": "lobe shape (cos^s at g vs GGX)",
-    "pem": "split-sum weights (analytic fit vs computed)",
+    "gltf_averaged_diffuse": "diffuse/specular split (Fresnel's share averaged)",
+    "pem": "lobes (cos^s at g vs GGX, the weights outside the integral)",
     "draft": "PEM method (draft)",
     "balanced": "PEM method (balanced)",
     "high": "PEM method (high)",

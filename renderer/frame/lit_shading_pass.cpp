@@ -18,6 +18,7 @@
 #include "gpu/buffer.hpp"
 #include "gpu/compute_kernel.hpp"
 #include "gpu/probe_buffers.hpp"
+#include "shading/split_sum_table.hpp"
 #include "shaders/shade_lit.comp.h"
 
 namespace pem {
@@ -50,6 +51,16 @@ Expected<gpu::Buffer> upload_light_frames(gpu::Context& ctx, const ShadowMaps& m
   PEM_CHECK(buffer.upload(std::as_bytes(std::span<const DepthBoundsLayout>(&layout, 1))));
   if (!lights.empty()) PEM_CHECK(buffer.upload(std::as_bytes(std::span<const LightFrame>(lights)), kLightFramesOffset));
   return buffer;
+}
+
+// material_model.glsl's SplitSums: the table's (scale, bias) pairs, then the diffuse shares.
+Expected<gpu::Buffer> upload_split_sum_tables(gpu::Context& ctx) {
+  std::vector<float> packed;
+  packed.reserve(2 * kSplitSumNodes * kSplitSumNodes + kSplitSumNodes);
+  for (const auto& row : kSplitSumTable)
+    for (const SplitSumEntry& e : row) packed.insert(packed.end(), {e.scale, e.bias});
+  packed.insert(packed.end(), std::begin(kDiffuseUnderFresnel), std::end(kDiffuseUnderFresnel));
+  return gpu::upload_buffer(ctx, std::span<const float>(packed));
 }
 
 }  // namespace
@@ -98,7 +109,7 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
   params.built_levels = lighting.built_levels;
   params.mode = shading.inputs == SurfaceInputs::MetallicRoughness ? 0u : 1u;
 
-  constexpr uint32_t kBindings = 14 + gpu::kProbeBufferCount;
+  constexpr uint32_t kBindings = 15 + gpu::kProbeBufferCount;
   PEM_TRY(kernel, ctx.kernel(shade_lit_comp, kBindings, sizeof(ShadeLitParams)));
   // The frame is shaded in bands of rows (frame/frame_bands.hpp).
   const VkDeviceSize row_bytes = VkDeviceSize(camera.width) * 16;
@@ -111,6 +122,7 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
   PEM_TRY(frame_buffer, upload_light_frames(ctx, maps, shading.depth_bounds));
   params.floats_per_probe_buffer = lighting.probe.floats_per_buffer();
   PEM_TRY(out, gpu::Buffer::create(ctx, band_rows * row_bytes));
+  PEM_TRY(split_sums, upload_split_sum_tables(ctx));
   const std::vector<float> no_traced(1, 1.0f);
   const bool traced_given = traced_visibility && !traced_visibility->empty();
   PEM_TRY(traced, gpu::upload_buffer(ctx, std::span<const float>(traced_given ? *traced_visibility : no_traced)));
@@ -145,7 +157,7 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
             &targets[0],       &targets[1],       &targets[2],          &targets[3],         &targets[4],
             &targets[5],       &depths,           &frame_buffer,        &lighting.pem_texels, &lighting.pem_table,
             &lighting.variances, &out,            probe_bindings[0],    probe_bindings[1],   probe_bindings[2],
-            probe_bindings[3], &traced,           &bounds};
+            probe_bindings[3], &traced,           &bounds,              &split_sums};
         recorded = kernel->record(cmd, arena, bindings, gpu::push_bytes(batch), (camera.width + 7) / 8, (rows + 7) / 8);
       }
     }));

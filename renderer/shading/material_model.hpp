@@ -1,9 +1,10 @@
 #pragma once
 // How glTF metallic-roughness maps onto the method: two terms, each a PEM lookup.
-//   diffuse:  weight baseColor · (1 − metallic), at g = 0 (the Lambert level);
+//   diffuse:  weight baseColor · (1 − metallic) · D(n·v), at g = 0 (the Lambert level);
 //   specular: weight F0 · A + B, F0 = mix(0.04, baseColor, metallic), at g = g(roughness),
-// where (A, B) is the split-sum directional albedo of GGX with Schlick's Fresnel (Karis's
-// analytic fit, "Physically Based Shading on Mobile", 2014) and g(roughness) matches the
+// where (A, B) is the split-sum directional albedo of glTF's GGX with Schlick's Fresnel and
+// D the share of the diffuse that fresnel_mix leaves under the specular layer, both from
+// tables computed for this BRDF (shading/split_sum_table.hpp), and g(roughness) matches the
 // lobe's half-energy angle to GGX's (docs/materials.md: within 1.7 % for roughness 0.05–1).
 // Emission adds unlit. shaders/material_model.glsl is the GPU twin of these functions.
 #include <glm/vec2.hpp>
@@ -24,8 +25,11 @@ inline constexpr double kDielectricF0 = 0.04;
 // without a division by zero; clamped to [0, 1] (roughness ≳ 0.83 is Lambertian).
 Glossiness glossiness_from_roughness(double perceptual_roughness);
 
-// (A, B) with specular albedo = F0 · A + B, for n·v in [0, 1].
+// (A, B) with specular albedo = F0 · A + B, for n·v in [0, 1]; bilinear between the nodes.
 glm::dvec2 specular_albedo_terms(double perceptual_roughness, double n_dot_v);
+
+// ∫ (1 − F(v·h)) cos/π over the hemisphere, F Schlick's with F0 = 0.04; linear between nodes.
+double diffuse_under_fresnel(double n_dot_v);
 
 struct MaterialTerms {
   glm::dvec3 diffuse{0.0};   // weight of the g = 0 lookup
