@@ -10,7 +10,10 @@ For each case (a scene with its own materials, a probe, a camera: the reference 
                          view rather than per direction (the renderer's diffuse weight);
   pem                    the renderer's model: cos^s lobes at g(roughness) with the split-sum
                          weights outside the integral;
+  balanced_ray_traced    balanced's PEM lookups with each region's visibility traced
+                         (`"visibility": "ray_traced"`, 256 rays per light): the lookups' share;
   draft, balanced, high  the PEM renderer (visibility from shadow maps, prefiltered PEMs);
+                         balanced against balanced_ray_traced: the shadow maps' share;
 
 each step changes one thing, so the error of each against the previous one is that thing's
 share, and against gltf the error so far. Errors over the pixels both cover: relRMSE of
@@ -45,8 +48,9 @@ PRESETS = ("draft", "balanced", "high")
 STEP_NAMES = {
     "gltf_averaged_diffuse": "diffuse/specular split (Fresnel's share averaged)",
     "pem": "lobes (cos^s at g vs GGX, the weights outside the integral)",
+    "balanced_ray_traced": "PEM lookups (balanced, visibility traced)",
     "draft": "PEM method (draft)",
-    "balanced": "PEM method (balanced)",
+    "balanced": "shadow maps (balanced)",
     "high": "PEM method (high)",
 }
 
@@ -185,12 +189,17 @@ def main():
             out = os.path.join(work, f"{name}.{preset}.exr")
             seconds[preset], _ = render(a.pemrender, dict(base, quality=preset), out)
             images[preset] = out
+        out = os.path.join(work, f"{name}.balanced_ray_traced.exr")
+        req = dict(base, quality="balanced", visibility="ray_traced", visibility_samples=256)
+        seconds["balanced_ray_traced"], _ = render(a.pemrender, req, out)
+        images["balanced_ray_traced"] = out
         pixels = {k: read_exr(v) for k, v in images.items()}
         truth = pixels["gltf"]
-        order = list(TRACED[1:]) + list(PRESETS)
+        order = list(TRACED[1:]) + ["balanced_ray_traced"] + list(PRESETS)
+        previous_of = {"balanced": "balanced_ray_traced", "balanced_ray_traced": "pem", "draft": "pem", "high": "pem"}
         rows = []
         for step in order:
-            previous = "pem" if step in PRESETS else TRACED[TRACED.index(step) - 1]
+            previous = previous_of.get(step) or TRACED[TRACED.index(step) - 1]
             total = errors(pixels[step], truth)
             own = errors(pixels[step], pixels[previous])
             # The step's share in units of the truth's mean, like the totals.
