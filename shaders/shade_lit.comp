@@ -244,15 +244,22 @@ struct ShadowLookup {
   vec2 slope;     // receiver-plane depth change per texel
   float range;    // world depth of the map's [0, 1]
   float bias;     // world
+  bool behind;    // the light's centre is behind the receiver's plane
 };
 
 // The blocker depth (world) at texel offset o, and the receiver plane's depth there: the
 // comparison extrapolates the receiver to the tap's texel centre, so a flat receiver
 // never shadows itself at any filter width and no offset moves the shadow.
+// A light behind the plane reaches the receiver only through the part of its region above
+// the plane, which only geometry above the plane can block: seen from behind, farther than
+// the plane and nearer than the receiver. What is nearer than the plane is the receiver's
+// own side, which blocks none of that part; what it hides the map cannot tell, so lit.
 bool tap_lit(ShadowLookup q, vec2 o, out float blocker) {
   ivec2 t = clamp(ivec2(floor(q.s + o + 0.5)), ivec2(0), ivec2(q.size - 1));
   blocker = shadow_depth[q.base + uint(t.y * q.size + t.x)] * q.range;
-  return q.z + dot(q.slope, vec2(t) - q.s) <= blocker + q.bias;
+  float plane = q.z + dot(q.slope, vec2(t) - q.s);
+  if (q.behind) return blocker <= plane + q.bias || blocker >= q.z - q.bias;
+  return plane <= blocker + q.bias;
 }
 
 // Whether one pyramid texel (block centre `centre`) decides every tap over the map texels
@@ -317,7 +324,10 @@ float bilinear_visibility(ShadowLookup q) {
 // whose width follows the region's radiance-weighted spread and the blocker's distance
 // (PCSS). A region without spread (one texel) casts a hard shadow, filtered 2x2.
 // n: the triangle's normal; shading: the shading normal, whose cosine weights the taps.
-float visibility(uint light, uvec2 pixel, vec3 p, vec3 n, vec3 shading) {
+// x: for the diffuse term, without the directions below the triangle's plane (rays there
+// enter the surface); y: for the specular term, whose lobe has its own part above the
+// plane (lobe_above_surface). The two differ only for lights behind the plane.
+vec2 visibility(uint light, uvec2 pixel, vec3 p, vec3 n, vec3 shading) {
   LightFrame lf = light_frames[light];
   vec3 r = lf.right, u = lf.up, f = lf.forward;
   ShadowLookup q;
@@ -331,19 +341,22 @@ float visibility(uint light, uvec2 pixel, vec3 p, vec3 n, vec3 shading) {
   q.z = dot(d, f);
   q.range = 1.0 / lf.inv_depth_range;
   float nf = dot(n, f);
-  nf = abs(nf) < 0.05 ? (nf < 0.0 ? -0.05 : 0.05) : nf;
+  q.behind = nf > 0.0;
+  // A tap direction -f + a.x r + a.y u below the triangle's plane enters the surface.
+  vec3 face_frame = vec3(-nf, dot(n, r), dot(n, u));
+  nf = abs(nf) < 0.05 ? (q.behind ? 0.05 : -0.05) : nf;
   q.slope = -vec2(dot(n, r), dot(n, u)) / nf * texel;
   q.bias = 1e-5 * q.range + 0.1 * max(texel.x, texel.y) + 0.05 * (abs(q.slope.x) + abs(q.slope.y));
   float sigma = lf.spread * 0.70710678;  // per axis
-  if (sigma == 0.0) return bilinear_visibility(q);
+  if (sigma == 0.0) return vec2(q.behind ? 0.0 : bilinear_visibility(q), bilinear_visibility(q));
   // Blockers can be anywhere between p and the near face: search the widest footprint.
   float world_texel = max(texel.x, texel.y);
   float search = min(tan(min(kOuterSearchTap * sigma, 1.4)) * q.z / world_texel, kMaxPenumbraTexels);
   // The filter's taps reach no farther than its widest width (blockers at the map's near
   // face) or the search.
   float filter_reach = kOuterFilterTap * min(tan(min(sigma, 1.4)) * abs(q.z) / world_texel, kMaxFilterSigma);
-  float decided = decided_visibility(q, light, max(abs(search), filter_reach));
-  if (decided >= 0.0) return decided;
+  float decided = q.behind ? -1.0 : decided_visibility(q, light, max(abs(search), filter_reach));
+  if (decided >= 0.0) return vec2(decided);
   float turn = tap_turn(pixel, light);
   float sum = 0.0, count = 0.0, blocker;
   for (uint i = 0u; i < kSearchTaps; ++i)
@@ -351,8 +364,9 @@ float visibility(uint light, uvec2 pixel, vec3 p, vec3 n, vec3 shading) {
       sum += blocker;
       count += 1.0;
     }
-  if (count == 0.0) return 1.0;
-  float distance = max(q.z - sum / count, 0.0);
+  // Without blockers a light is lit; one behind still loses its taps below the plane.
+  if (count == 0.0 && !q.behind) return vec2(1.0);
+  float distance = count > 0.0 ? max(q.z - sum / count, 0.0) : 0.0;
   float width = min(tan(min(sigma, 1.4)) * distance / world_texel, kMaxFilterSigma);
   uint taps = clamp(uint(ceil(5.585 * width * width)), kMinFilterTaps, kMaxFilterTaps);
   // Each tap stands for a direction of the region (the same Gaussian in angle); weighting
@@ -360,20 +374,24 @@ float visibility(uint light, uvec2 pixel, vec3 p, vec3 n, vec3 shading) {
   // that PEM_i's own cosine weighting asks for. The tap's direction is -f + tan(a.x) r +
   // tan(a.y) u, normalised.
   float along = -dot(shading, f), across_r = dot(shading, r), across_u = dot(shading, u);
-  float lit = 0.0, total = 0.0;
+  float lit = 0.0, lit_above = 0.0, total = 0.0;
   for (uint i = 0u; i < taps; ++i) {
     vec2 t = gaussian_tap(i, taps, turn + kFilterTurn);
     vec2 a = tan(clamp(sigma * t, -1.4, 1.4));
     float w = max((along + a.x * across_r + a.y * across_u) * inversesqrt(1.0 + dot(a, a)), 0.0);
     total += w;
-    lit += tap_lit(q, t * width, blocker) ? w : 0.0;
+    bool above = !q.behind || face_frame.x + a.x * face_frame.y + a.y * face_frame.z > 0.0;
+    float tap = tap_lit(q, t * width, blocker) ? w : 0.0;
+    lit += tap;
+    lit_above += above ? tap : 0.0;
   }
-  return total > 0.0 ? lit / total : 0.0;
+  vec2 vis = total > 0.0 ? vec2(lit_above, lit) / total : vec2(0.0);
+  return count == 0.0 ? vec2(vis.x, 1.0) : vis;
 }
 
 // VIS_i from the traced buffer where the dispatch has one, else from the light's map.
-float light_visibility(uint light, uvec2 pixel, uint frame_pixel, vec3 p, vec3 n, vec3 shading) {
-  if ((params.flags & 2u) != 0u) return traced_visibility[frame_pixel * params.light_count + light];
+vec2 light_visibility(uint light, uvec2 pixel, uint frame_pixel, vec3 p, vec3 n, vec3 shading) {
+  if ((params.flags & 2u) != 0u) return vec2(traced_visibility[frame_pixel * params.light_count + light]);
   return visibility(light, pixel, p, n, shading);
 }
 
@@ -424,7 +442,7 @@ void main() {
         vec3 pem_term = blended_sample(light, b);
         // A region that adds nothing here needs no visibility.
         if (all(equal(pem_term, vec3(0.0)))) continue;
-        sum += light_visibility(light, pixel, frame_pixel, p.xyz, face_normal, n) * pem_term;
+        sum += light_visibility(light, pixel, frame_pixel, p.xyz, face_normal, n).x * pem_term;
       }
     }
     frame[i] = adding ? frame[i] + vec4(base * sum, 0.0) : vec4(base * sum, 1.0);
@@ -452,9 +470,9 @@ void main() {
       vec3 s_term = blended_sample(light, specular);
       // A region that adds nothing here needs no visibility.
       if (all(equal(d, vec3(0.0))) && all(equal(s_term, vec3(0.0)))) continue;
-      float vis = light_visibility(light, pixel, frame_pixel, p.xyz, face_normal, n);
-      diffuse += vis * d;
-      glossy += vis * s_term;
+      vec2 vis = light_visibility(light, pixel, frame_pixel, p.xyz, face_normal, n);
+      diffuse += vis.x * d;
+      glossy += vis.y * s_term;
     }
   }
   float above = lobe_above_surface(face_normal, axis, (1.0 - g) / (3.0 - 2.0 * g));

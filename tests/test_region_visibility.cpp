@@ -352,6 +352,36 @@ TEST_F(GpuTest, RayTracedShadingOfAnUnoccludedObjectEqualsTheShadowMapShading) {
   EXPECT_LT(rel_rmse, 0.01);
 }
 
+double rel_rmse_over_covered(const ShadedBothWays& shaded) {
+  double diff = 0.0, sum = 0.0;
+  size_t covered = 0;
+  for (size_t i = 0; i < shaded.maps.pixels.size(); i += 4) {
+    if (shaded.maps.pixels[i + 3] == 0.0f) continue;
+    ++covered;
+    for (size_t c = 0; c < 3; ++c) {
+      const double d = shaded.rays.pixels[i + c] - shaded.maps.pixels[i + c];
+      diff += d * d;
+      sum += shaded.maps.pixels[i + c];
+    }
+  }
+  EXPECT_GT(covered, 1000u);
+  return covered == 0 ? 0.0 : std::sqrt(diff / double(3 * covered)) / (sum / double(3 * covered));
+}
+
+// Under few lights a region whose centre is below a face's horizon still lights the face
+// with its part above it, and nothing of a convex cube can block that part. The map, seen
+// from behind the face, holds the cube's far side nearer than the face's plane; those
+// depths must not shadow it (measured against the rays: 0.29, 0.27 and 0.33 % under 2, 4
+// and 8 lights; 17.5, 15.2 and 3.1 % when they did).
+TEST_F(GpuTest, AConvexCubeUnderFewLightsIsLitOnEveryFaceAsTheRaysSay) {
+  const pem::Camera camera{{2.2, 1.8, 2.6}, {0, 0, 0}, {0, 1, 0}, 40};
+  for (uint32_t lights : {2u, 4u, 8u}) {
+    const auto shaded = shade_both_ways(gpu(), cube(), pem::testing::smooth_probe(128), camera, lights,
+                                        {.size = 128, .map_size = 512, .soft = true}, 64);
+    EXPECT_LT(rel_rmse_over_covered(shaded), 0.01) << lights << " lights";
+  }
+}
+
 // The roof's shadow in a low sun: each pixel must read its own lights' values for the
 // traced shadow to lie where the maps put it (only pixels on its edge may differ by more
 // than a tenth of the sunlit level; the residual sky light in the shadow differs more).
