@@ -5,6 +5,16 @@
 #include "image_pair.hpp"
 
 namespace pem::api {
+namespace {
+
+Image squashed(const Image& image) {
+  Image out = image;
+  for (size_t i = 0; i < out.pixels.size(); ++i)
+    if (i % out.channels < 3) out.pixels[i] = out.pixels[i] / (1.0f + out.pixels[i]);
+  return out;
+}
+
+}  // namespace
 
 Expected<ImageComparison> compare_images(const Image& test, const Image& ref, CompareMask mask,
                                          const FlipOptions& flip) {
@@ -22,6 +32,7 @@ Expected<ImageComparison> compare_images(const Image& test, const Image& ref, Co
   const RgbError error = rgb_error(test, ref, compared);
   ImageComparison out;
   out.rel_rmse = error.rel_rmse;
+  out.rel_rmse_squashed = rgb_error(squashed(test), squashed(ref), compared).rel_rmse;
   out.pixels = error.pixels;
   const double total = double(ref.width) * ref.height;
   out.coverage_mismatch = total > 0 ? double(mismatched) / total : 0.0;

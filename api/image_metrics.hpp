@@ -17,6 +17,9 @@ enum class CompareMask {
 
 struct ImageComparison {
   double rel_rmse = 0;           // sqrt(mean((test - ref)^2)) / mean(ref) over the mask, RGB
+  // The same of x/(1+x) of every RGB value: a few blinding highlights, which dominate
+  // rel_rmse, count here no more than a white pixel.
+  double rel_rmse_squashed = 0;
   size_t pixels = 0;             // pixels in the mask
   double coverage_mismatch = 0;  // fraction of all pixels with |alpha_test - alpha_ref| > 0.5
   double flip_mean = 0;          // mean LDR-FLIP over the mask (0 for an empty mask)

@@ -767,6 +767,8 @@ components:
         pem_width: {type: integer, minimum: 1}
         pem_filter: {type: string, enum: [fast, exact]}
         samples: {type: integer, minimum: 1}
+        seed: {type: integer, minimum: 0, maximum: 4294967295, description: "Reference quality only: the tracer's random sequence (default 1)."}
+        reference_model: {type: string, enum: [gltf, gltf_averaged_diffuse, pem]}
         visibility: {type: string, enum: [shadow_maps, ray_traced]}
         visibility_samples: {type: integer, minimum: 1, maximum: 4096}
         material_override: {type: string, enum: [none, lambert, mirror]}

@@ -48,6 +48,7 @@ Expected<RenderResult> render_reference_job(const RenderRequest& request, const 
 
   ReferenceOptions options;
   if (request.samples) options.samples = *request.samples;
+  if (request.seed) options.seed = *request.seed;
   PEM_TRY(traced, render_reference(scene, probe.image, Degrees{request.probe_rotation_deg}, basis,
                                    reference_shading(request, material), options));
   result.frame = std::move(traced.frame);

@@ -1,6 +1,7 @@
 #include "render_request.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -36,12 +37,17 @@ Expected<double> number(const json& v, const std::string& path) {
   return d;
 }
 
-Expected<uint32_t> positive_integer(const json& v, const std::string& path, uint32_t max) {
+Expected<uint32_t> integer_in(const json& v, const std::string& path, uint32_t min, uint32_t max) {
   if (!v.is_number_integer() && !(v.is_number_float() && std::floor(v.get<double>()) == v.get<double>()))
     return field_error(path, "must be an integer");
   const double d = v.get<double>();
-  if (d < 1 || d > max) return field_error(path, "must be in [1, " + std::to_string(max) + "], got " + v.dump());
+  if (d < min || d > max)
+    return field_error(path, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " + v.dump());
   return uint32_t(d);
+}
+
+Expected<uint32_t> positive_integer(const json& v, const std::string& path, uint32_t max) {
+  return integer_in(v, path, 1, max);
 }
 
 Expected<glm::dvec3> vec3(const json& v, const std::string& path) {
@@ -127,7 +133,7 @@ Expected<OutputOptions> parse_output(const json& j) {
 Expected<RenderRequest> parse_render_request(const json& j, const RequestLimits& limits) {
   PEM_CHECK(check_fields(j, "", {"scene", "probe", "probe_rotation_deg", "camera", "width", "height", "quality",
                                  "lights", "light_split", "shadow_map_size", "pem_width", "pem_filter", "samples",
-                                 "reference_model", "visibility", "visibility_samples", "material_override", "glossiness", "background",
+                                 "seed", "reference_model", "visibility", "visibility_samples", "material_override", "glossiness", "background",
                                  "output"}));
   RenderRequest r;
   if (j.contains("scene")) {
@@ -191,6 +197,10 @@ Expected<RenderRequest> parse_render_request(const json& j, const RequestLimits&
   if (j.contains("samples")) {
     PEM_TRY(n, positive_integer(j["samples"], ".samples", 1u << 20));
     r.samples = n;
+  }
+  if (j.contains("seed")) {
+    PEM_TRY(n, integer_in(j["seed"], ".seed", 0, UINT32_MAX));
+    r.seed = n;
   }
   if (j.contains("reference_model")) {
     PEM_TRY(m, choice<ReferenceModel>(j["reference_model"], ".reference_model",

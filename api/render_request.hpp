@@ -54,6 +54,9 @@ struct RenderRequest {
   std::optional<uint32_t> pem_width;
   std::optional<PemFilter> pem_filter;
   std::optional<uint32_t> samples;  // reference quality only
+  // Reference quality only: the tracer's random sequence. Renders with different seeds are
+  // independent estimates, so one can be the other's truth or measure its noise.
+  std::optional<uint32_t> seed;
   ReferenceModel reference_model = ReferenceModel::Gltf;  // reference quality only
   // "visibility": "shadow_maps" | "ray_traced"; "visibility_samples": rays per light and
   // pixel for "ray_traced", 1..4096.

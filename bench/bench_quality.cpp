@@ -10,6 +10,7 @@
 #include "device.hpp"
 #include "gpu/context.hpp"
 #include "gpu/validation_scope.hpp"
+#include "material_truth.hpp"
 #include "quality_case.hpp"
 #include "quality_options.hpp"
 #include "quality_point.hpp"
@@ -49,19 +50,25 @@ Status check_validation(gpu::Context& ctx, gpu::ValidationScope& scope) {
   return make_error(ErrorCode::Internal, std::to_string(messages.size()) + " Vulkan validation message(s)");
 }
 
-int run_sweep(gpu::Context& ctx, const QualityOptions& options, const std::vector<Case>& cases) {
+int run_sweep(gpu::Context& ctx, const QualityOptions& options, std::vector<Case>& cases) {
   gpu::ValidationScope validation;
   Results results;
   results.info = current_run_info(ctx);
   results.sweep = options.sweep.name;
+  results.own_materials = options.materials;
   FirstFailure first;
-  for (const Case& c : cases) {
-    std::vector<Point> points = sweep_points(options.sweep);
+  for (Case& c : cases) {
+    if (options.materials) {
+      if (auto traced = use_own_materials(c, options.truth_samples, options.out); !traced.ok()) return fail(traced.error());
+      std::fprintf(stderr, "bench_quality: %s: truth, glTF tracer at %u spp: %.1f s, noise %.3f%%\n", c.name.c_str(),
+                   c.truth->samples, c.truth->seconds, 100 * c.truth->noise_rel_rms);
+    }
+    std::vector<Point> points = sweep_points(options.sweep, options.materials);
     for (auto& p : points) {
       run_point(ctx, c, p);
       if (p.failure.empty()) {
-        std::fprintf(stderr, "bench_quality: %s: %s: error %.3f%%, cold %.2f s, warm %.3f s, peak +%.0f MiB\n",
-                     c.name.c_str(), describe(p).c_str(), 100 * p.error, p.cold_s, p.warm_s,
+        std::fprintf(stderr, "bench_quality: %s: %s: error %.3f%% (x/(1+x) %.3f%%), cold %.2f s, warm %.3f s, peak +%.0f MiB\n",
+                     c.name.c_str(), describe(p).c_str(), 100 * p.error, 100 * p.error_squashed, p.cold_s, p.warm_s,
                      double(p.peak_bytes) / (1024.0 * 1024.0));
         continue;
       }

@@ -50,7 +50,7 @@ struct Flags {
   std::vector<std::string> outputs;
   std::optional<std::string> scene, probe, quality, visibility, tonemap;
   std::vector<double> size, camera;
-  std::optional<double> yfov, exposure, lights, rotation, bit_depth, samples, visibility_samples;
+  std::optional<double> yfov, exposure, lights, rotation, bit_depth, samples, seed, visibility_samples;
   bool half = false;
 };
 
@@ -63,6 +63,7 @@ void add_flags(CLI::App& app, Flags& f) {
   app.add_option("--quality", f.quality, "draft, balanced, high or reference");
   app.add_option("--lights", f.lights, "lights from the median cut");
   app.add_option("--samples", f.samples, "samples per pixel of --quality reference");
+  app.add_option("--seed", f.seed, "the tracer's random sequence for --quality reference (default 1)");
   app.add_option("--visibility", f.visibility, "shadow_maps or ray_traced");
   app.add_option("--visibility-samples", f.visibility_samples, "rays per light and pixel for ray_traced");
   app.add_option("--camera", f.camera, "px,py,pz,tx,ty,tz")->delimiter(',')->expected(6);
@@ -97,6 +98,7 @@ Expected<nlohmann::json> request_json(const Flags& f) {
   if (f.exposure) flags["output"]["exposure"] = *f.exposure;
   if (f.lights) flags["lights"] = *f.lights;
   if (f.samples) flags["samples"] = *f.samples;
+  if (f.seed) flags["seed"] = *f.seed;
   if (f.visibility_samples) flags["visibility_samples"] = *f.visibility_samples;
   if (f.rotation) flags["probe_rotation_deg"] = *f.rotation;
   if (f.bit_depth) flags["output"]["bit_depth"] = int(*f.bit_depth);

@@ -2,7 +2,8 @@
 """Draws the figures of docs/ from the benchmarks' JSON.
 
     plot_figures.py [all] [--docs DIR] [--out DIR]   every figure of DIR (default docs/)
-    plot_figures.py quality QUALITY.json OUT.png     bench_quality's error against time
+    plot_figures.py quality QUALITY.json OUT.png     bench_quality's error against time (a sweep
+                                                     with --materials draws both tracer models)
     plot_figures.py pem-build PEM_BUILD.json OUT.png bench_pem --bench's build times
 """
 import argparse
@@ -34,6 +35,7 @@ CASE_TITLES = {
 FILTER_STYLE = {"fast": dict(color="#1f77b4", marker="o"), "exact": dict(color="#ff7f0e", marker="^")}
 PRESET_COLOR = "#2ca02c"
 TRACER_COLOR = "#d62728"
+PEM_LOBES_COLOR = "#9467bd"
 FRONT_COLOR = "black"
 
 
@@ -94,13 +96,19 @@ def plot_case(ax, case):
     points = [p for p in case["points"] if measured(p)]
     pem = [p for p in points if p["renderer"] == "pem" and "preset" not in p]
     presets = [p for p in points if "preset" in p]
-    tracer = sorted((p for p in points if p["renderer"] == "reference"), key=lambda p: p["samples"])
+    tracer = sorted((p for p in points if p["renderer"] == "reference" and p.get("reference_model", "gltf") == "gltf"),
+                    key=lambda p: p["samples"])
+    lobes = sorted((p for p in points if p["renderer"] == "reference" and p.get("reference_model") == "pem"),
+                   key=lambda p: p["samples"])
     for name, st in FILTER_STYLE.items():
         sel = [p for p in pem if p.get("pem_filter") == name]
         ax.scatter([p["warm_s"] for p in sel], [100 * p["rel_rmse"] for p in sel], s=9, alpha=0.55,
                    linewidths=0, zorder=2, **st)
     ax.plot([p["warm_s"] for p in tracer], [100 * p["rel_rmse"] for p in tracer], color=TRACER_COLOR,
             marker="s", markersize=3.5, linewidth=1.2, zorder=3)
+    if lobes:
+        ax.plot([p["warm_s"] for p in lobes], [100 * p["rel_rmse"] for p in lobes], color=PEM_LOBES_COLOR,
+                marker="v", markersize=3.5, linewidth=1.0, linestyle="--", zorder=3)
     ax.scatter([p["warm_s"] for p in presets], [100 * p["rel_rmse"] for p in presets], marker="D", s=22,
                color=PRESET_COLOR, edgecolors="black", linewidths=0.5, zorder=5)
     front = pareto_front([(p["warm_s"], p["rel_rmse"]) for p in points])
@@ -116,13 +124,21 @@ def plot_case(ax, case):
     ax.set_title(CASE_TITLES.get(case["name"], case["name"]))
 
 
-def quality_legend():
+def own_materials(data):
+    return any(p.get("reference_model") == "pem" for c in data["cases"] for p in c["points"])
+
+
+def quality_legend(both_models):
+    tracer = "tracer, glTF BRDF (samples)" if both_models else "reference tracer (samples)"
+    lobes = [Line2D([], [], color=PEM_LOBES_COLOR, marker="v", markersize=3.5, linestyle="--",
+                    label="tracer, PEM lobes")] if both_models else []
     return [
         Line2D([], [], linestyle="", label="PEM, fast filter", markersize=4, **FILTER_STYLE["fast"]),
         Line2D([], [], linestyle="", label="PEM, exact filter", markersize=4, **FILTER_STYLE["exact"]),
         Line2D([], [], linestyle="", marker="D", color=PRESET_COLOR, markeredgecolor="black", markersize=4.5,
                label="presets"),
-        Line2D([], [], color=TRACER_COLOR, marker="s", markersize=3.5, label="reference tracer (samples)"),
+        Line2D([], [], color=TRACER_COLOR, marker="s", markersize=3.5, label=tracer),
+        *lobes,
         Line2D([], [], color=FRONT_COLOR, linestyle="--", label="Pareto front (PEM and tracer)"),
     ]
 
@@ -140,10 +156,15 @@ def plot_quality(data, out):
         ax.set_ylabel("relative RMSE (%)")
     for ax in axes[-1, :]:
         ax.set_xlabel("warm frame time (s)")
-    fig.suptitle(f"Error against time per case ({data.get('sweep', '?')} sweep, {data['device']['name']})",
+    both = own_materials(data)
+    against = "own materials against the glTF tracer, " if both else ""
+    fig.suptitle(f"Error against time per case ({against}{data.get('sweep', '?')} sweep, {data['device']['name']})",
                  fontsize=9)
-    fig.legend(handles=quality_legend(), loc="lower center", ncol=5, frameon=False)
-    fig.tight_layout(rect=(0, 0.05, 1, 0.97))
+    handles = quality_legend(both)
+    # Five entries fit the figure's width on one line; more take two.
+    lines = 1 if len(handles) <= 5 else 2
+    fig.legend(handles=handles, loc="lower center", ncol=math.ceil(len(handles) / lines), frameon=False)
+    fig.tight_layout(rect=(0, 0.025 + 0.025 * lines, 1, 0.97))
     fig.savefig(out)
     plt.close(fig)
 
@@ -198,6 +219,7 @@ def plot_pem_build(data, out):
 # Each figure of docs/: the JSON it is drawn from, and how.
 FIGURES = {
     "quality.png": ("quality-sweep.json", plot_quality),
+    "quality-materials.png": ("quality-materials.json", plot_quality),
     "pem-build.png": ("pem-build.json", plot_pem_build),
 }
 KINDS = {"quality": plot_quality, "pem-build": plot_pem_build}

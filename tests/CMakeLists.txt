@@ -60,8 +60,8 @@ set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY
 # Debian's python3-matplotlib belongs to Debian's interpreter; a python3 earlier on PATH
 # (pyenv, a virtualenv) may lack it, so /usr/bin is looked in first.
 find_program(PEM_PYTHON3 python3 HINTS /usr/bin REQUIRED)
-foreach(check quality_figure_is_a_png_of_the_documented_size pem_build_figure_is_a_png_of_the_documented_size
-        every_docs_figure_is_drawn_from_the_committed_json)
+foreach(check quality_figure_is_a_png_of_the_documented_size a_materials_sweep_draws_both_tracer_models
+        pem_build_figure_is_a_png_of_the_documented_size every_docs_figure_is_drawn_from_the_committed_json)
   add_test(NAME plot_figures.${check}
            COMMAND ${PEM_PYTHON3} -m unittest -v test_plot_figures.PlotFigures.test_${check}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})

@@ -87,6 +87,24 @@ TEST(BenchQuality, CompareImagesUsesCoveredPixelsOrAll) {
   EXPECT_FALSE(pem::api::compare_images(pem::Image::make(3, 1, 4), ref).ok());
 }
 
+TEST(BenchQuality, SquashedErrorLetsNoHighlightDominate) {
+  // Ten grey pixels, one of them a highlight the test renders at a tenth of its value.
+  auto ref = pem::Image::make(10, 1, 3, 0.5f);
+  auto test = ref;
+  for (int c = 0; c < 3; ++c) {
+    ref.at(9, 0)[c] = 1000.0f;
+    test.at(9, 0)[c] = 100.0f;
+  }
+  auto e = pem::api::compare_images(test, ref);
+  ASSERT_TRUE(e.ok());
+  // Linear: sqrt(900^2 / 10) / ((9 * 0.5 + 1000) / 10); squashed: 1000/1001 against 100/101.
+  EXPECT_NEAR(e->rel_rmse, std::sqrt(900.0 * 900.0 / 10) / (1004.5 / 10), 1e-6);
+  const double s_ref = 1000.0 / 1001.0, s_test = 100.0 / 101.0, grey = 0.5 / 1.5;
+  EXPECT_NEAR(e->rel_rmse_squashed, std::sqrt((s_ref - s_test) * (s_ref - s_test) / 10) / ((9 * grey + s_ref) / 10), 1e-6);
+  EXPECT_LT(e->rel_rmse_squashed, 0.01);
+  EXPECT_GT(e->rel_rmse, 2.0);
+}
+
 // A case folder laid out like ../shared: ROOT/assets/probe.exr, ROOT/reference/cases/.
 struct TinyCase {
   fs::path root, cases, out;
@@ -158,8 +176,8 @@ TEST(BenchQuality, HelpDescribesEveryOptionAndExitsZero) {
   ASSERT_EQ(run({"--help"}, out), 0);
   std::ifstream in(out);
   const std::string help((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  for (const char* option : {"--cases", "--out", "--sweep", "--case", "--device", "--decompose", "--samples-visibility",
-                             "--samples-reference"})
+  for (const char* option : {"--cases", "--out", "--sweep", "--case", "--device", "--decompose", "--materials",
+                             "--truth-samples", "--samples-visibility", "--samples-reference"})
     EXPECT_NE(help.find(option), std::string::npos) << option;
   EXPECT_NE(help.find("small"), std::string::npos);
   fs::remove(out);
@@ -169,7 +187,7 @@ TEST(BenchQuality, UsageErrorsExit64) {
   EXPECT_EQ(run({"--bogus"}), 64);
   EXPECT_EQ(run({"quality"}), 64);
   EXPECT_EQ(run({"--sweep", "huge"}), 64);
-  EXPECT_EQ(run({"--decompose", "--samples-visibility", "0"}), 64);
+  EXPECT_EQ(run({"--decompose", "--materials", "--truth-samples", "--samples-visibility", "0"}), 64);
   EXPECT_EQ(run({"--decompose", "--samples-reference", "many"}), 64);
   EXPECT_EQ(run({"--cases"}), 64);
 }
@@ -240,8 +258,63 @@ TEST(BenchQuality, EndToEndTinyCaseListsEveryPointWithFiniteErrors) {
   EXPECT_TRUE(j["date"].is_string());
   std::ifstream md(t.out / "quality.md");
   const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
-  EXPECT_NE(table.find("| error | FLIP | cold s |"), std::string::npos);
+  EXPECT_NE(table.find("| error | x/(1+x) error | FLIP | cold s |"), std::string::npos);
   fs::remove_all(t.root);
+}
+
+TEST(BenchQuality, MaterialsSweepMeasuresTheScenesOwnMaterialsAgainstTheGltfTracer) {
+  const auto t = tiny_case("materials");
+  ASSERT_NO_FATAL_FAILURE(write_traced_reference(t));
+
+  ASSERT_EQ(run({"--cases", t.cases.string(), "--out", t.out.string(), "--sweep", "small", "--materials",
+                 "--truth-samples", "64"}),
+            0);
+  std::ifstream in(t.out / "quality.json");
+  ASSERT_TRUE(in);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["materials"], "the scenes' own, against the glTF tracer");
+  ASSERT_EQ(j["cases"].size(), 1u);
+  const auto& c = j["cases"][0];
+  EXPECT_EQ(c["truth"]["samples"], 64);
+  EXPECT_EQ(c["truth"]["seed"], 2);
+  EXPECT_GT(c["truth"]["noise_rel_rms"].get<double>(), 0.0);
+
+  // The truth has the default scene's own materials (a gold sphere among dielectrics), so it
+  // is far from the case's Lambert image.
+  const auto truth = pem::read_image(t.out / "truth" / "tiny.exr");
+  const auto lambert = pem::read_image(t.cases / "tiny.exr");
+  ASSERT_TRUE(truth.ok() && lambert.ok());
+  auto apart = pem::api::compare_images(*truth, *lambert);
+  ASSERT_TRUE(apart.ok());
+  EXPECT_GT(apart->rel_rmse, 0.05);
+
+  // The three presets, one PEM point, two sample counts for each of the two material models.
+  const auto& points = c["points"];
+  ASSERT_EQ(points.size(), 8u);
+  size_t gltf = 0, pem_model = 0;
+  for (const auto& p : points) {
+    ASSERT_TRUE(p["rel_rmse"].is_number()) << p.dump();
+    ASSERT_TRUE(p["rel_rmse_squashed"].is_number()) << p.dump();
+    EXPECT_GT(p["rel_rmse_squashed"].get<double>(), 0.0) << p.dump();
+    EXPECT_FALSE(p.contains("failed"));
+    if (p["renderer"] != "reference") continue;
+    // Another seed than the truth's: an independent estimate, never its copy.
+    EXPECT_GT(p["rel_rmse"].get<double>(), 0.0) << p.dump();
+    (p["reference_model"] == "gltf" ? gltf : pem_model) += 1;
+    EXPECT_TRUE(p["reference_model"] == "gltf" || p["reference_model"] == "pem") << p.dump();
+  }
+  EXPECT_EQ(gltf, 2u);
+  EXPECT_EQ(pem_model, 2u);
+  EXPECT_TRUE(j["across_lambert_cases"].empty());
+  std::ifstream md(t.out / "quality.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("## The presets against the glTF tracer"), std::string::npos);
+  EXPECT_NE(text.find("| reference, PEM lobes |"), std::string::npos);
+  fs::remove_all(t.root);
+}
+
+TEST(BenchQuality, MaterialsAndDecomposeAreAUsageError) {
+  EXPECT_EQ(run({"--materials", "--decompose"}), 64);
 }
 
 TEST(BenchQuality, DecomposeMeasuresEveryVariantAtBothPresetsAndTheTracer) {

@@ -13,6 +13,17 @@ SCRIPT = ROOT / "scripts" / "plot_figures.py"
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
+PEM_LOBES_RGB = (0x94, 0x67, 0xbd)
+
+
+def pixels_of(path, rgb):
+    """How many pixels of the PNG have that colour, within 8 levels."""
+    import matplotlib.image
+    import numpy as np
+    image = matplotlib.image.imread(str(path))[..., :3] * 255.0
+    return int(np.all(np.abs(image - np.array(rgb)) <= 8, axis=-1).sum())
+
+
 def png_size(path):
     """(width, height) from the PNG's IHDR chunk."""
     data = path.read_bytes()
@@ -41,6 +52,16 @@ def quality_json():
     }
     failed = dict(case, name="failing", points=case["points"] + [dict(renderer="pem", preset="high", failed="lost")])
     return {"sweep": "small", "device": {"name": "test device", "type": "cpu"}, "cases": [case, failed]}
+
+
+def materials_json():
+    data = quality_json()
+    for case in data["cases"]:
+        tracer = [p for p in case["points"] if p["renderer"] == "reference"]
+        for p in tracer:
+            p["reference_model"] = "gltf"
+        case["points"] += [dict(p, reference_model="pem", rel_rmse=p["rel_rmse"] + 0.1) for p in tracer]
+    return data
 
 
 def pem_build_json():
@@ -73,6 +94,16 @@ class PlotFigures(unittest.TestCase):
         self.assertEqual(width, 1600)
         self.assertGreater(height, 400)
 
+    def test_a_materials_sweep_draws_both_tracer_models(self):
+        out = self.dir / "quality-materials.png"
+        self.draw("quality", self.write("quality-materials.json", materials_json()), out)
+        self.assertEqual(png_size(out)[0], 1600)
+        # The PEM lobes' curve is drawn in a colour no other series has.
+        plain = self.dir / "plain.png"
+        self.draw("quality", self.write("plain.json", quality_json()), plain)
+        self.assertGreater(pixels_of(out, PEM_LOBES_RGB), 50)
+        self.assertEqual(pixels_of(plain, PEM_LOBES_RGB), 0)
+
     def test_pem_build_figure_is_a_png_of_the_documented_size(self):
         out = self.dir / "pem-build.png"
         self.draw("pem-build", self.write("pem-build.json", pem_build_json()), out)
@@ -82,7 +113,7 @@ class PlotFigures(unittest.TestCase):
 
     def test_every_docs_figure_is_drawn_from_the_committed_json(self):
         self.draw("all", "--docs", ROOT / "docs", "--out", self.dir)
-        for name in ("quality.png", "pem-build.png"):
+        for name in ("quality.png", "quality-materials.png", "pem-build.png"):
             self.assertGreater((self.dir / name).stat().st_size, 10000, name)
             self.assertEqual(png_size(self.dir / name)[0], 1600, name)
 

@@ -336,6 +336,23 @@ TEST(ReferenceTracer, AReferenceQualityRequestRendersOnTheCpuAndNotesItsNoise) {
   EXPECT_TRUE(noted);
 }
 
+TEST(ReferenceTracer, ARequestsSeedPicksTheTracersSequence) {
+  const auto frame = [](const char* seed) {
+    auto request = pem::api::parse_render_request_text(
+        std::string(R"({"quality": "reference", "samples": 4, "width": 16, "height": 12, "material_override": "lambert")") +
+        seed + "}");
+    EXPECT_TRUE(request.ok()) << request.error().message;
+    auto result = pem::api::render_reference_job(*request);
+    EXPECT_TRUE(result.ok()) << result.error().message;
+    return result->frame.pixels;
+  };
+  const auto unseeded = frame(""), one = frame(R"(, "seed": 1)"), two = frame(R"(, "seed": 2)");
+  EXPECT_EQ(unseeded, one);  // 1 is the default
+  size_t differing = 0;
+  for (size_t i = 0; i < one.size(); ++i) differing += one[i] != two[i];
+  EXPECT_GT(differing, one.size() / 4);
+}
+
 // ---- Agreement with the Cycles references in ../shared/reference/cases ----
 
 std::vector<std::string> shared_case_names() {

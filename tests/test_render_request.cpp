@@ -127,6 +127,19 @@ TEST(RenderRequest, ReferenceModelNamesEachStepOfTheDecomposition) {
   EXPECT_NE(wrong.error().message.find("reference_model"), std::string::npos) << wrong.error().message;
 }
 
+TEST(RenderRequest, SeedIsAnUnsignedThirtyTwoBitInteger) {
+  auto r = parse_render_request_text(R"({"seed": 4294967295})");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->seed, 4294967295u);
+  EXPECT_FALSE(parse_render_request_text("{}")->seed.has_value());
+  for (const char* bad : {R"({"seed": -1})", R"({"seed": 4294967296})", R"({"seed": 1.5})", R"({"seed": "7"})"}) {
+    auto wrong = parse_render_request_text(bad);
+    ASSERT_FALSE(wrong.ok()) << bad;
+    EXPECT_EQ(wrong.error().code, pem::ErrorCode::InvalidArgument) << bad;
+    EXPECT_NE(wrong.error().message.find(".seed"), std::string::npos) << wrong.error().message;
+  }
+}
+
 TEST(RenderRequest, LightSplitDefaultsToTheVarianceMinimisingCut) {
   auto r = parse_render_request_text("{}");
   ASSERT_TRUE(r.ok());

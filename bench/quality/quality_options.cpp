@@ -25,6 +25,10 @@ ParsedOptions parse_quality_options(int argc, char** argv) {
       "  small  2 lights, 256 maps, fast; tracer at 4,16: every kind of point in seconds, for\n"
       "         tests and smoke runs\n"
       "\n"
+      "--materials: each case with its scene's own materials (the override dropped), against the\n"
+      "reference tracer integrating glTF's BRDF at --truth-samples with a seed of its own, written to\n"
+      "OUT/truth/; the tracer's points run with both material models (glTF's BRDF and the PEM lobes).\n"
+      "\n"
       "--decompose: instead of the sweep, the error decomposition at the balanced and high presets:\n"
       "(a) the preset, (b) the exact PEM filter, (c) ray-traced visibility, (d) both, (e) the\n"
       "reference tracer. Writes OUT/decomposition.json and decomposition.md.\n"
@@ -40,7 +44,12 @@ ParsedOptions parse_quality_options(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--case", o.only, "keep only the cases of these names");
   app.add_option("--device", o.device, "Vulkan device name substring (default: PEM_DEVICE, else the best device)");
-  app.add_flag("--decompose", o.decompose, "the error decomposition instead of the sweep (see below)");
+  auto* decompose = app.add_flag("--decompose", o.decompose, "the error decomposition instead of the sweep (see below)");
+  app.add_flag("--materials", o.materials, "the scenes' own materials against the glTF tracer (see below)")
+      ->excludes(decompose);
+  app.add_option("--truth-samples", o.truth_samples, "--materials: the truth's samples per pixel")
+      ->check(CLI::Range(2u, 1u << 20))
+      ->capture_default_str();
   app.add_option("--samples-visibility", o.decomposition.visibility_samples,
                  "--decompose: rays per light and pixel for (c) and (d)")
       ->check(CLI::Range(1u, 4096u))

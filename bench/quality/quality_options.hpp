@@ -17,6 +17,8 @@ struct QualityOptions {
   std::vector<std::string> only;  // case names; empty: every case
   std::string device;             // a device name substring; empty: the environment's choice
   bool decompose = false;
+  bool materials = false;          // the scenes' own materials against the glTF tracer
+  uint32_t truth_samples = 2048;   // --materials: the truth's samples per pixel
   DecompositionOptions decomposition;
 };
 

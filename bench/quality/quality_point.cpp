@@ -16,10 +16,11 @@ using nlohmann::json;
 
 json point_request(const Case& c, const Point& p) {
   json j = c.request;
-  for (const char* k : {"lights", "shadow_map_size", "pem_filter", "samples"}) j.erase(k);
+  for (const char* k : {"lights", "shadow_map_size", "pem_filter", "samples", "seed", "reference_model"}) j.erase(k);
   if (p.reference) {
     j["quality"] = "reference";
     j["samples"] = p.samples;
+    if (p.model) j["reference_model"] = model_name(*p.model);
   } else {
     j["quality"] = p.preset.empty() ? "balanced" : p.preset;
     if (p.preset.empty()) {
@@ -44,7 +45,16 @@ void fail_point(Point& p, const Error& e) {
 
 const char* filter_name(PemFilter f) { return f == PemFilter::Exact ? "exact" : "fast"; }
 
-std::vector<Point> sweep_points(const Sweep& sweep) {
+const char* model_name(api::ReferenceModel m) {
+  switch (m) {
+    case api::ReferenceModel::Gltf: return "gltf";
+    case api::ReferenceModel::GltfAveragedDiffuse: return "gltf_averaged_diffuse";
+    case api::ReferenceModel::Pem: return "pem";
+  }
+  return "";
+}
+
+std::vector<Point> sweep_points(const Sweep& sweep, bool both_models) {
   std::vector<Point> points;
   for (const char* name : {"draft", "balanced", "high"}) {
     Point preset;
@@ -60,12 +70,17 @@ std::vector<Point> sweep_points(const Sweep& sweep) {
         p.filter = f;
         points.push_back(p);
       }
-  for (uint32_t s : sweep.samples) {
-    Point p;
-    p.reference = true;
-    p.samples = s;
-    points.push_back(p);
-  }
+  const std::vector<std::optional<api::ReferenceModel>> models =
+      both_models ? std::vector<std::optional<api::ReferenceModel>>{api::ReferenceModel::Gltf, api::ReferenceModel::Pem}
+                  : std::vector<std::optional<api::ReferenceModel>>{std::nullopt};
+  for (const auto& model : models)
+    for (uint32_t s : sweep.samples) {
+      Point p;
+      p.reference = true;
+      p.samples = s;
+      p.model = model;
+      points.push_back(p);
+    }
   return points;
 }
 
@@ -93,6 +108,7 @@ void run_point(gpu::Context& ctx, const Case& c, Point& p) {
   auto diff = api::compare_images(warm->frame, c.reference, c.mask);
   if (!diff.ok()) return fail_point(p, diff.error());
   p.error = diff->rel_rmse;
+  p.error_squashed = diff->rel_rmse_squashed;
   p.coverage_mismatch = diff->coverage_mismatch;
   p.flip = diff->flip_mean;
   p.noise = warm->noise_rel_rms;
@@ -100,7 +116,9 @@ void run_point(gpu::Context& ctx, const Case& c, Point& p) {
 
 std::string describe(const Point& p) {
   char text[96];
-  if (p.reference) std::snprintf(text, sizeof text, "reference %u spp", p.samples);
+  if (p.reference)
+    std::snprintf(text, sizeof text, "reference %u spp%s%s%s", p.samples, p.model ? ", " : "",
+                  p.model ? model_name(*p.model) : "", p.model ? " model" : "");
   else if (!p.preset.empty()) std::snprintf(text, sizeof text, "%s preset", p.preset.c_str());
   else std::snprintf(text, sizeof text, "pem %u lights, %u maps, %s", p.lights, p.map, filter_name(p.filter));
   return text;
@@ -110,6 +128,7 @@ json point_json(const Point& p) {
   json j = {{"renderer", p.reference ? "reference" : "pem"}};
   if (!p.preset.empty()) j["preset"] = p.preset;
   if (p.reference) j["samples"] = p.samples;
+  if (p.model) j["reference_model"] = model_name(*p.model);
   if (!p.reference && p.preset.empty()) {
     j["lights"] = p.lights;
     j["shadow_map_size"] = p.map;
@@ -119,6 +138,7 @@ json point_json(const Point& p) {
   j["warm_s"] = finite_or_null(p.warm_s);
   j["peak_rss_increase_mib"] = double(p.peak_bytes) / (1024.0 * 1024.0);
   j["rel_rmse"] = finite_or_null(p.error);
+  j["rel_rmse_squashed"] = finite_or_null(p.error_squashed);
   j["coverage_mismatch"] = finite_or_null(p.coverage_mismatch);
   j["flip"] = finite_or_null(p.flip);
   if (p.noise) j["noise_rel_rms"] = *p.noise;

@@ -26,14 +26,21 @@ json results_json(const Results& r) {
       summary["tracer_time_kind"] = kind_name(s.tracer->kind);
       summary["speedup"] = finite_or_null(s.speedup);
     }
-    cases.push_back({{"name", c.name},
-                     {"file", c.file.string()},
-                     {"reference", c.reference_path.string()},
-                     {"width", c.reference.width},
-                     {"height", c.reference.height},
-                     {"error_pixels", c.mask == api::CompareMask::All ? "all" : "covered (reference alpha > 0.99)"},
-                     {"points", points},
-                     {"summary", summary}});
+    json row = {{"name", c.name},
+                {"file", c.file.string()},
+                {"reference", c.reference_path.string()},
+                {"width", c.reference.width},
+                {"height", c.reference.height},
+                {"error_pixels", c.mask == api::CompareMask::All ? "all" : "covered (reference alpha > 0.99)"},
+                {"points", points},
+                {"summary", summary}};
+    if (c.truth)
+      row["truth"] = {{"renderer", "reference tracer, glTF 2.0 BRDF"},
+                      {"samples", c.truth->samples},
+                      {"seed", c.truth->seed},
+                      {"noise_rel_rms", finite_or_null(c.truth->noise_rel_rms)},
+                      {"seconds", finite_or_null(c.truth->seconds)}};
+    cases.push_back(row);
   }
   const auto [geomean, n] = geomean_speedup(summaries);
   json across = json::array();
@@ -51,6 +58,7 @@ json results_json(const Results& r) {
           {"machine", r.info.machine},
           {"device", r.info.device},
           {"sweep", r.sweep},
+          {"materials", r.own_materials ? "the scenes' own, against the glTF tracer" : "as each case asks"},
           {"times", "seconds of wall time; cold = fresh RenderSession + first render, warm = the same request again "
                     "on that session; speed-ups compare PEM warm with reference-tracer warm"},
           {"memory", r.info.memory_method},
@@ -59,37 +67,85 @@ json results_json(const Results& r) {
           {"summary", {{"speedup_geomean", finite_or_null(geomean)}, {"speedup_cases", n}}}};
 }
 
+namespace {
+
+std::string renderer_label(const Point& p) {
+  if (p.reference) {
+    if (!p.model) return "reference";
+    return *p.model == api::ReferenceModel::Pem ? "reference, PEM lobes" : "reference, glTF BRDF";
+  }
+  return p.preset.empty() ? "PEM" : "PEM " + p.preset + " preset";
+}
+
+// The presets of every case against its traced truth, the table the material goal reads.
+void presets_against_truth(std::ostringstream& md, const Results& r) {
+  md << "## The presets against the glTF tracer\n\n"
+     << "| case | truth noise | draft | balanced | high | balanced x/(1+x) | high x/(1+x) | balanced FLIP |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
+  for (size_t i = 0; i < r.points.size(); ++i) {
+    const Case& c = *r.cases[i];
+    const auto preset = [&](const char* name) -> const Point* {
+      for (const auto& p : r.points[i])
+        if (p.preset == name && p.failure.empty()) return &p;
+      return nullptr;
+    };
+    const auto pct = [](const Point* p, double Point::*field) {
+      return p ? fmt("%.2f %%", 100 * (p->*field)) : std::string("–");
+    };
+    const Point *draft = preset("draft"), *balanced = preset("balanced"), *high = preset("high");
+    md << "| " << c.name << " | " << (c.truth ? fmt("%.2f %%", 100 * c.truth->noise_rel_rms) : "–") << " | "
+       << pct(draft, &Point::error) << " | " << pct(balanced, &Point::error) << " | " << pct(high, &Point::error)
+       << " | " << pct(balanced, &Point::error_squashed) << " | " << pct(high, &Point::error_squashed) << " | "
+       << (balanced ? fmt("%.4f", balanced->flip) : "–") << " |\n";
+  }
+  md << "\n";
+}
+
+}  // namespace
+
 std::string results_markdown(const Results& r) {
   std::ostringstream md;
-  md << "# bench_quality (" << r.sweep << " sweep)\n\n"
+  md << "# bench_quality (" << r.sweep << " sweep" << (r.own_materials ? ", the scenes' own materials" : "") << ")\n\n"
      << "Date " << r.info.date << "; machine " << r.info.machine["host"].get<std::string>() << " ("
      << r.info.machine["cpu"].get<std::string>() << ", " << r.info.machine["cores"].get<unsigned>() << " cores); device "
      << r.info.device["name"].get<std::string>() << " (" << r.info.device["type"].get<std::string>() << ").\n\n"
-     << "Error: relative RMSE against the case's reference EXR (covered pixels, or all pixels where the "
-        "background is the probe). FLIP: mean LDR-FLIP over the same pixels, both images shown with the "
+     << (r.own_materials
+             ? "Error: relative RMSE against the case's truth, the reference tracer integrating glTF's BRDF with the "
+               "scene's own materials at many samples and a seed of its own (OUT/truth/), over covered pixels or all "
+               "pixels where the background is the probe; the tracer's points run both material models, glTF's BRDF "
+               "(which converges to the truth) and the PEM lobes (which converge to the renderer's material model). "
+             : "Error: relative RMSE against the case's reference EXR (covered pixels, or all pixels where the "
+               "background is the probe). ")
+     << "x/(1+x): the same of every value squashed so, which a few blinding highlights do not dominate. FLIP: mean LDR-FLIP over the same pixels, both images shown with the "
         "neutral tone curve, 67 pixels per degree. Cold: a fresh session and the first render (probe decode, PEM build, shadow "
         "maps, shading); warm: the same request again on that session. Memory: " << r.info.memory_method << ".\n\n";
   std::vector<CaseSummary> summaries;
   for (size_t i = 0; i < r.points.size(); ++i) {
-    md << "## " << r.cases[i]->name << "\n\n"
-       << "| renderer | lights | maps | filter | samples | error | FLIP | cold s | warm s | peak MiB |\n"
-       << "|---|---|---|---|---|---|---|---|---|---|\n";
+    const Case& c = *r.cases[i];
+    md << "## " << c.name << "\n\n";
+    if (c.truth)
+      md << "Truth: the glTF tracer at " << c.truth->samples << " samples, seed " << c.truth->seed << ", noise "
+         << fmt("%.2f %%", 100 * c.truth->noise_rel_rms) << ", " << fmt("%.0f s", c.truth->seconds) << ".\n\n";
+    md << "| renderer | lights | maps | filter | samples | error | x/(1+x) error | FLIP | cold s | warm s | peak MiB |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& p : r.points[i]) {
       const bool knobs = !p.reference && p.preset.empty();
-      md << "| " << (p.reference ? "reference" : knobs ? "PEM" : "PEM " + p.preset + " preset") << " | "
+      md << "| " << renderer_label(p) << " | "
          << (knobs ? std::to_string(p.lights) : "") << " | " << (knobs ? std::to_string(p.map) : "") << " | "
          << (knobs ? filter_name(p.filter) : "") << " | "
          << (p.reference ? std::to_string(p.samples) : "") << " | ";
       if (!p.failure.empty()) {
-        md << "failed: " << p.failure << " | | | | |\n";
+        md << "failed: " << p.failure << " | | | | | |\n";
         continue;
       }
-      md << fmt("%.2f %%", 100 * p.error) << " | " << fmt("%.4f", p.flip) << " | " << fmt("%.2f", p.cold_s) << " | "
+      md << fmt("%.2f %%", 100 * p.error) << " | " << fmt("%.2f %%", 100 * p.error_squashed) << " | "
+         << fmt("%.4f", p.flip) << " | " << fmt("%.2f", p.cold_s) << " | "
          << fmt("%.3f", p.warm_s) << " | " << fmt("%.0f", double(p.peak_bytes) / (1024.0 * 1024.0)) << " |\n";
     }
     md << "\n";
     summaries.push_back(summarise(r.points[i]));
   }
+  if (r.own_materials) presets_against_truth(md, r);
   md << "## Summary: the balanced preset against the reference tracer at the same error\n\n"
      << "| case | balanced error | PEM warm s | tracer s at that error | speed-up |\n|---|---|---|---|---|\n";
   for (size_t i = 0; i < summaries.size(); ++i) {

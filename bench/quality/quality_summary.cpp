@@ -7,11 +7,13 @@
 namespace pem::bench {
 namespace {
 
-// The tracer's points in order of samples, at their warm times.
+// The tracer's points in order of samples, at their warm times: those that converge to the
+// truth (glTF's BRDF where the sweep has both material models).
 std::vector<TimeError> tracer_curve(const std::vector<Point>& points) {
   std::vector<const Point*> ref;
   for (const auto& p : points)
-    if (p.reference && p.failure.empty() && std::isfinite(p.error)) ref.push_back(&p);
+    if (p.reference && (!p.model || *p.model == api::ReferenceModel::Gltf) && p.failure.empty() && std::isfinite(p.error))
+      ref.push_back(&p);
   std::sort(ref.begin(), ref.end(), [](const Point* a, const Point* b) { return a->samples < b->samples; });
   std::vector<TimeError> curve;
   for (const Point* p : ref) curve.push_back({p->warm_s, p->error});

@@ -18,6 +18,7 @@ namespace pem::bench {
 struct Results {
   RunInfo info;
   std::string sweep;
+  bool own_materials = false;  // --materials: each case with its scene's materials, its truth traced
   std::vector<const Case*> cases;
   std::vector<std::vector<Point>> points;
 };
