@@ -368,7 +368,7 @@ def requests(c):
         ("bit-depth-7", {"output": {"bit_depth": 7}}), ("format-gif", {"output": {"format": "gif"}}),
         ("unknown-field", {"widht": 16}), ("visibility-samples-absurd", {"visibility": "ray_traced",
                                                                           "visibility_samples": 10**6}),
-        ("glossiness-2", {"glossiness": 2}), ("rotation-inf", None), ("background-weird", {"background": {"rgb": 5}}),
+        ("glossiness-2", {"glossiness": 2}), ("seed-negative", {"quality": "reference", "seed": -1}), ("rotation-inf", None), ("background-weird", {"background": {"rgb": 5}}),
         ("scene-empty", {"scene": ""}), ("probe-dir", {"probe": "/"}), ("scene-dev-zero", {"scene": "/dev/zero"}),
         ("probe-proc", {"probe": "/proc/self/mem"}),
     ]
