@@ -345,10 +345,13 @@ vec2 visibility(uint light, uvec2 pixel, vec3 p, vec3 n, vec3 shading) {
   // A tap direction -f + a.x r + a.y u below the triangle's plane enters the surface.
   vec3 face_frame = vec3(-nf, dot(n, r), dot(n, u));
   nf = abs(nf) < 0.05 ? (q.behind ? 0.05 : -0.05) : nf;
-  q.slope = -vec2(dot(n, r), dot(n, u)) / nf * texel;
+  q.slope = -face_frame.yz / nf * texel;
   q.bias = 1e-5 * q.range + 0.1 * max(texel.x, texel.y) + 0.05 * (abs(q.slope.x) + abs(q.slope.y));
   float sigma = lf.spread * 0.70710678;  // per axis
-  if (sigma == 0.0) return vec2(q.behind ? 0.0 : bilinear_visibility(q), bilinear_visibility(q));
+  if (sigma == 0.0) {
+    float hard = bilinear_visibility(q);
+    return vec2(q.behind ? 0.0 : hard, hard);
+  }
   // Blockers can be anywhere between p and the near face: search the widest footprint.
   float world_texel = max(texel.x, texel.y);
   float search = min(tan(min(kOuterSearchTap * sigma, 1.4)) * q.z / world_texel, kMaxPenumbraTexels);

@@ -328,6 +328,28 @@ pem::Scene ground_with_pole() {
   return finish(s);
 }
 
+struct CoveredError {
+  double rel_rmse = 0.0;
+  size_t covered = 0;
+};
+
+// The maps' shading against the rays' over the pixels the maps cover, RGB.
+CoveredError rel_rmse_over_covered(const ShadedBothWays& shaded) {
+  double diff = 0.0, sum = 0.0;
+  CoveredError e;
+  for (size_t i = 0; i < shaded.maps.pixels.size(); i += 4) {
+    if (shaded.maps.pixels[i + 3] == 0.0f) continue;
+    ++e.covered;
+    for (size_t c = 0; c < 3; ++c) {
+      const double d = shaded.rays.pixels[i + c] - shaded.maps.pixels[i + c];
+      diff += d * d;
+      sum += shaded.maps.pixels[i + c];
+    }
+  }
+  if (e.covered > 0) e.rel_rmse = std::sqrt(diff / double(3 * e.covered)) / (sum / double(3 * e.covered));
+  return e;
+}
+
 // The ground alone: nothing is in the way, so the rays give VIS = 1 and the maps nearly so
 // (0.6 % less here: the filter's taps miss the part above the horizon of a region that
 // straddles it).
@@ -336,36 +358,9 @@ TEST_F(GpuTest, RayTracedShadingOfAnUnoccludedObjectEqualsTheShadowMapShading) {
   add_quad(ground, {-4, 0, 4}, {4, 0, 4}, {4, 0, -4}, {-4, 0, -4}, {0, 1, 0});
   const auto shaded = shade_both_ways(gpu(), finish(ground), pem::testing::smooth_probe(64),
                                       {{0, 3.0, 3.0}, {0, 0, 0}, {0, 1, 0}, 60}, 16);
-  double diff = 0.0, sum = 0.0;
-  size_t covered = 0;
-  for (size_t i = 0; i < shaded.maps.pixels.size(); i += 4) {
-    if (shaded.maps.pixels[i + 3] == 0.0f) continue;
-    ++covered;
-    for (size_t c = 0; c < 3; ++c) {
-      const double d = shaded.rays.pixels[i + c] - shaded.maps.pixels[i + c];
-      diff += d * d;
-      sum += shaded.maps.pixels[i + c];
-    }
-  }
-  ASSERT_GT(covered, 1000u);
-  const double rel_rmse = std::sqrt(diff / double(3 * covered)) / (sum / double(3 * covered));
-  EXPECT_LT(rel_rmse, 0.01);
-}
-
-double rel_rmse_over_covered(const ShadedBothWays& shaded) {
-  double diff = 0.0, sum = 0.0;
-  size_t covered = 0;
-  for (size_t i = 0; i < shaded.maps.pixels.size(); i += 4) {
-    if (shaded.maps.pixels[i + 3] == 0.0f) continue;
-    ++covered;
-    for (size_t c = 0; c < 3; ++c) {
-      const double d = shaded.rays.pixels[i + c] - shaded.maps.pixels[i + c];
-      diff += d * d;
-      sum += shaded.maps.pixels[i + c];
-    }
-  }
-  EXPECT_GT(covered, 1000u);
-  return covered == 0 ? 0.0 : std::sqrt(diff / double(3 * covered)) / (sum / double(3 * covered));
+  const auto e = rel_rmse_over_covered(shaded);
+  ASSERT_GT(e.covered, 1000u);
+  EXPECT_LT(e.rel_rmse, 0.01);
 }
 
 // Under few lights a region whose centre is below a face's horizon still lights the face
@@ -378,7 +373,9 @@ TEST_F(GpuTest, AConvexCubeUnderFewLightsIsLitOnEveryFaceAsTheRaysSay) {
   for (uint32_t lights : {2u, 4u, 8u}) {
     const auto shaded = shade_both_ways(gpu(), cube(), pem::testing::smooth_probe(128), camera, lights,
                                         {.size = 128, .map_size = 512, .soft = true}, 64);
-    EXPECT_LT(rel_rmse_over_covered(shaded), 0.01) << lights << " lights";
+    const auto e = rel_rmse_over_covered(shaded);
+    ASSERT_GT(e.covered, 1000u) << lights << " lights";
+    EXPECT_LT(e.rel_rmse, 0.01) << lights << " lights";
   }
 }
 
