@@ -143,7 +143,10 @@ def main():
     work = tempfile.mkdtemp(prefix="pem-soak-")
     uploads = write_uploads(work)
     port = RUNNER.free_port()
-    env = dict(os.environ, ASAN_OPTIONS="detect_leaks=0")
+    # Under AddressSanitizer the quarantine of freed blocks is resident memory that is not the
+    # service's (256 MiB by default, about twice that with its redzones, still filling during
+    # the load); 64 MiB is full before the load starts and still catches a use after free.
+    env = dict(os.environ, ASAN_OPTIONS="detect_leaks=0:quarantine_size_mb=64")
     server = subprocess.Popen(
         [args.pemrender, "serve", "--listen", "127.0.0.1:%d" % port, "--cache-dir", os.path.join(work, "cache"),
          "--queue-length", "8", "--concurrent-renders", "2", "--deadline-ms", "4000",
@@ -165,6 +168,7 @@ def main():
         req = urllib.request.Request("http://127.0.0.1:%d/v1/renders" % port, data=b'{"width": 64, "height": 64}',
                                      headers={"Content-Type": "application/json"})
         urllib.request.urlopen(req, timeout=300).read()
+        loaded_mib = RUNNER.rss_mib(server.pid)
 
         stop = threading.Event()
 
@@ -236,7 +240,7 @@ def main():
             "seconds": result["seconds"], "connections": args.connections, "requests": result["requests"],
             "rps": result["rps"], "p50_ms": result["p50_ms"], "p90_ms": result["p90_ms"], "p99_ms": result["p99_ms"],
             "max_ms": result["max_ms"], "answers": result["answers"], "prober": probed,
-            "rss_mib": {"warm_up_peak": round(max(warm), 1), "last_fifth_peak": round(max(last), 1),
+            "rss_mib": {"loaded": round(loaded_mib, 1), "warm_up_peak": round(max(warm), 1), "last_fifth_peak": round(max(last), 1),
                         "peak": round(peak, 1), "samples": len(samples)},
             "failures": failures,
         }
