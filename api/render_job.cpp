@@ -46,17 +46,14 @@ Direction world_direction(const Direction& probe_direction, Degrees rotation) {
 struct KeptLights {
   ProbeLighting lighting;
   std::vector<uint32_t> index;  // of each kept light in the full set
+  gpu::Buffer tiles;            // which of them each tile needs (light_tiles.glsl)
 };
 
-KeptLights keep_contributing_lights(const ProbeLighting& lighting, const Image& positions, const Image& normals,
-                                    const glm::dvec3& eye, Degrees rotation) {
-  std::vector<LightCone> cones;
-  // Region radii run to texel centres; half a level-0 texel's diagonal and the fast
-  // filter's blur past a region's edge widen every cone a little.
-  const double margin = 2.0 * std::numbers::pi / std::max(1u, lighting.pems.params.base_width / 2);
-  for (const Light& l : lighting.lights.lights)
-    cones.push_back({world_direction(l.direction, rotation), l.angular_radius + margin});
-  const std::vector<bool> reaches = lights_reaching_surfaces(positions, normals, eye, cones);
+Expected<KeptLights> keep_contributing_lights(gpu::Context& ctx, const ProbeLighting& lighting, const GBuffer& gbuffer,
+                                              const CameraBasis& camera, Degrees rotation) {
+  PEM_TRY(tiles, lights_reaching_surfaces(ctx, gbuffer, camera, rotation,
+                                          light_cones(lighting.lights.lights, lighting.pems.params.base_width)));
+  const std::vector<bool>& reaches = tiles.reaches;
   KeptLights kept;
   kept.lighting.lights.requested = lighting.lights.requested;
   kept.lighting.lights.note = lighting.lights.note;
@@ -69,6 +66,8 @@ KeptLights keep_contributing_lights(const ProbeLighting& lighting, const Image& 
     kept.index.push_back(uint32_t(i));
   }
   kept.lighting.lights.produced = uint32_t(kept.lighting.lights.lights.size());
+  PEM_CHECK(name_frame_lights(tiles, kept.index));
+  kept.tiles = std::move(tiles.buffer);
   return kept;
 }
 
@@ -222,9 +221,7 @@ Expected<RenderResult> render_on_device(RenderSession& session, const RenderRequ
   clock.mark("lighting");
   if (!built->lights.note.empty()) result.notes.push_back("lights: " + built->lights.note);
   const size_t produced = built->lights.lights.size();
-  PEM_TRY(positions, download_target(gbuffer.targets.colors[0]));
-  PEM_TRY(normals, download_target(gbuffer.targets.colors[1]));
-  const KeptLights kept = keep_contributing_lights(*built, positions, normals, basis.position, shading.rotation);
+  PEM_TRY(kept, keep_contributing_lights(ctx, *built, gbuffer, basis, shading.rotation));
   const ProbeLighting& lighting = kept.lighting;
   clock.mark("light culling");
   if (lighting.lights.lights.size() < produced)
@@ -236,9 +233,11 @@ Expected<RenderResult> render_on_device(RenderSession& session, const RenderRequ
   PEM_TRY(device, device_lighting(session, probe_image, kept_key, lighting, shading));
 
   if (request.visibility == VisibilitySource::RayTraced) {
+    PEM_TRY(positions, download_target(gbuffer.targets.colors[0]));
+    PEM_TRY(normals, download_target(gbuffer.targets.colors[1]));
     PEM_TRY(traced, traced_visibility(scene, probe_image, lighting.lights.lights, positions, normals, inputs, request));
     clock.mark("traced visibility");
-    PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, *device, ShadowMaps{}, shading, &traced));
+    PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, *device, ShadowMaps{}, shading, &traced, &kept.tiles));
     clock.mark("shading");
     result.frame = std::move(frame);
     result.notes.push_back("shading: " + std::to_string(lighting.lights.lights.size()) +
@@ -262,7 +261,7 @@ Expected<RenderResult> render_on_device(RenderSession& session, const RenderRequ
     return std::pair<std::shared_ptr<const ShadowMaps>, size_t>(std::make_shared<ShadowMaps>(std::move(rendered)), bytes);
   }));
   clock.mark("shadow maps");
-  PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, *device, *maps, shading));
+  PEM_TRY(frame, shade_lit(ctx, gbuffer, basis, *device, *maps, shading, nullptr, &kept.tiles));
   clock.mark("shading");
   result.frame = std::move(frame);
   result.notes.push_back("shading: " + std::to_string(lighting.lights.lights.size()) +

@@ -43,6 +43,8 @@ layout(std430, binding = 17) readonly buffer DepthBounds { DepthPlane bounds[]; 
 #include "material_model.glsl"
 
 #include "shade_lit_params.glsl"
+#define LIGHT_TILES_BINDING 19
+#include "light_tiles.glsl"
 
 vec3 probe_texel(uint x, uint y) { return probe_rgb(x, y, params.probe_size.x, params.floats_per_probe_buffer); }
 
@@ -442,6 +444,7 @@ void main() {
       vec3 axis = normalize(n * (1.0 - g) + r * g);
       BlendTaps b = lookup_taps(g, axis);
       for (uint light = first; light < end; ++light) {
+        if (!tile_needs(light)) continue;
         vec3 pem_term = blended_sample(light, b);
         // A region that adds nothing here needs no visibility.
         if (all(equal(pem_term, vec3(0.0)))) continue;
@@ -469,6 +472,7 @@ void main() {
     BlendTaps lambert = lookup_taps(0.0, n);
     BlendTaps specular = lookup_taps(g, axis);
     for (uint light = first; light < end; ++light) {
+      if (!tile_needs(light)) continue;
       vec3 d = diffuse_on ? blended_sample(light, lambert) : vec3(0.0);
       vec3 s_term = blended_sample(light, specular);
       // A region that adds nothing here needs no visibility.

@@ -13,6 +13,7 @@
 
 #include "frame/depth_bounds.hpp"
 #include "frame/frame_bands.hpp"
+#include "frame/light_culling.hpp"
 #include "frame/light_frame.hpp"
 #include "frame/shade_lit_params.hpp"
 #include "gpu/buffer.hpp"
@@ -67,14 +68,14 @@ Expected<gpu::Buffer> upload_split_sum_tables(gpu::Context& ctx) {
 
 Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const CameraBasis& camera, const Image& probe,
                           const ProbeLighting& lighting, const ShadowMaps& maps, const ShadingOptions& shading,
-                          const std::vector<float>* traced_visibility) {
+                          const std::vector<float>* traced_visibility, const gpu::Buffer* light_tiles) {
   PEM_TRY(device, upload_lighting(ctx, probe, lighting, shading.min_glossiness, shading.max_glossiness));
-  return shade_lit(ctx, gbuffer, camera, device, maps, shading, traced_visibility);
+  return shade_lit(ctx, gbuffer, camera, device, maps, shading, traced_visibility, light_tiles);
 }
 
 Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const CameraBasis& camera,
                           const DeviceLighting& lighting, const ShadowMaps& maps, const ShadingOptions& shading,
-                          const std::vector<float>* traced_visibility) {
+                          const std::vector<float>* traced_visibility, const gpu::Buffer* light_tiles) {
   const size_t pixels = size_t(camera.width) * camera.height;
   const size_t lights = lighting.lights;
   if (traced_visibility) {
@@ -109,7 +110,7 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
   params.built_levels = lighting.built_levels;
   params.mode = shading.inputs == SurfaceInputs::MetallicRoughness ? 0u : 1u;
 
-  constexpr uint32_t kBindings = 15 + gpu::kProbeBufferCount;
+  constexpr uint32_t kBindings = 16 + gpu::kProbeBufferCount;
   PEM_TRY(kernel, ctx.kernel(shade_lit_comp, kBindings, sizeof(ShadeLitParams)));
   // The frame is shaded in bands of rows (frame/frame_bands.hpp).
   const VkDeviceSize row_bytes = VkDeviceSize(camera.width) * 16;
@@ -126,6 +127,12 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
   const std::vector<float> no_traced(1, 1.0f);
   const bool traced_given = traced_visibility && !traced_visibility->empty();
   PEM_TRY(traced, gpu::upload_buffer(ctx, std::span<const float>(traced_given ? *traced_visibility : no_traced)));
+  gpu::Buffer every_light;
+  if (!light_tiles) {
+    PEM_TRY(placeholder, every_light_needed(ctx));
+    every_light = std::move(placeholder);
+    light_tiles = &every_light;
+  }
   // A frame without lights (the mirror), or maps without pyramids, still binds buffers there.
   gpu::Buffer no_maps;
   if (maps.depths.empty() || maps.bounds.size() < maps.depths.size()) {
@@ -157,7 +164,7 @@ Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const Camer
             &targets[0],       &targets[1],       &targets[2],          &targets[3],         &targets[4],
             &targets[5],       &depths,           &frame_buffer,        &lighting.pem_texels, &lighting.pem_table,
             &lighting.variances, &out,            probe_bindings[0],    probe_bindings[1],   probe_bindings[2],
-            probe_bindings[3], &traced,           &bounds,              &split_sums};
+            probe_bindings[3], &traced,           &bounds,              &split_sums,         light_tiles};
         recorded = kernel->record(cmd, arena, bindings, gpu::push_bytes(batch), (camera.width + 7) / 8, (rows + 7) / 8);
       }
     }));

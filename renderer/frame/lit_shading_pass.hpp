@@ -42,14 +42,18 @@ struct ShadingOptions {
 // `probe`: the probe at full resolution (mirror lookups and the background).
 // `traced_visibility`, where given, holds VIS_i per pixel and light (pixel-major, pixels ×
 // lights, reference/region_visibility.hpp) and replaces the maps, which must then be empty.
+// `light_tiles`, where given, says which lights each tile needs (frame/light_culling.hpp,
+// named with the frame's lights); without it every tile looks every light up.
 Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const CameraBasis& camera, const Image& probe,
                           const ProbeLighting& lighting, const ShadowMaps& maps, const ShadingOptions& shading,
-                          const std::vector<float>* traced_visibility = nullptr);
+                          const std::vector<float>* traced_visibility = nullptr,
+                          const gpu::Buffer* light_tiles = nullptr);
 
 // The same with the probe and the stacks already on the device (upload_lighting with the
 // options' glossiness range), as a session keeps them between frames.
 Expected<Image> shade_lit(gpu::Context& ctx, const GBuffer& gbuffer, const CameraBasis& camera,
                           const DeviceLighting& lighting, const ShadowMaps& maps, const ShadingOptions& shading,
-                          const std::vector<float>* traced_visibility = nullptr);
+                          const std::vector<float>* traced_visibility = nullptr,
+                          const gpu::Buffer* light_tiles = nullptr);
 
 }  // namespace pem
