@@ -34,8 +34,14 @@ struct PemExactParams {
   uint band, closed_form;
 };
 
+// The fast Lambert level's moments of each stack's level 0 (src_w x src_h), summed by
+// groups of texels_per_group texels. group_base: the first group (partials) or stack (total).
+struct PemMomentsParams {
+  uint src_w, src_h, texels_per_group, group_base;
+};
+
 // Lambert passes (s = 1), per job: the region's bounding cap and its moments, for the
-// closed form of pem_exact.comp.
+// closed form of pem_exact.comp (fast: the moments from pem_moments_total.comp).
 struct PemLambertMoments {
   vec3 cap_centre;
   float cap_min_dot;  // the least r.cap_centre at which the whole region lies within the reach; 2: never

@@ -473,6 +473,39 @@ void expect_gpu_matches_cpu(pem::gpu::Context& ctx, PemFilter filter, uint32_t c
 
 TEST_F(GpuTest, PemFastBuildOnTheGpuMatchesTheCpuReference) { expect_gpu_matches_cpu(gpu(), PemFilter::Fast, 3); }
 
+// The fast Lambert level's closed form reads moments that the device sums over its own
+// level 0s (float per invocation, then a tree): on a sunny probe, where a wrong moment or a
+// dropped group of texels shows at once, they agree with the double-precision reference to
+// float rounding. N = 1: one region over the sphere (no closed form); N = 64: small ones.
+TEST_F(GpuTest, PemFastLambertMomentsFromTheDeviceEqualTheHostsWithinFloatPrecision) {
+  Image probe = smooth_probe(512);
+  for (uint32_t y : {70u, 71u})
+    for (uint32_t x : {300u, 301u}) probe.at(x, y)[0] = probe.at(x, y)[1] = probe.at(x, y)[2] = 1.6e5f;
+  const PemBuildParams p = params(PemFilter::Fast, 256, 0.0, 0.0);
+  for (uint32_t n : {1u, 64u}) {
+    SCOPED_TRACE("N=" + std::to_string(n));
+    const auto lights = regions(probe, n);
+    const PemSet gpu_set = build(gpu(), probe, lights, p);
+    const PemSet cpu_set = pem::build_pem_set_cpu(probe, lights, p);
+    ASSERT_EQ(gpu_set.stacks.size(), lights.size());
+    double worst = 0.0;
+    for (size_t i = 0; i < lights.size(); ++i) {
+      const auto& a = gpu_set.stacks[i].levels.back();
+      const auto& b = cpu_set.stacks[i].levels.back();
+      ASSERT_TRUE(a.built());
+      ASSERT_EQ(a.rgb.size(), b.rgb.size());
+      float peak = 0.0f;
+      for (float v : b.rgb) peak = std::max(peak, v);
+      for (size_t t = 0; t < b.rgb.size(); ++t) {
+        const double d = std::abs(double(a.rgb[t]) - b.rgb[t]) / peak;
+        worst = std::max(worst, d);
+        ASSERT_LE(d, 1e-5) << "stack " << i << " texel " << t / 3;
+      }
+    }
+    std::printf("[ fast N=%u ] Lambert level, largest GPU vs CPU difference / the stack's peak: %.3g\n", n, worst);
+  }
+}
+
 TEST_F(GpuTest, PemExactBuildOnTheGpuMatchesTheCpuReferenceOnAnRgbaProbe) {
   expect_gpu_matches_cpu(gpu(), PemFilter::Exact, 4);
 }

@@ -24,6 +24,8 @@
 #include "shaders/pem_exact.comp.h"
 #include "shaders/pem_filter.comp.h"
 #include "shaders/pem_level0.comp.h"
+#include "shaders/pem_level0_moments.comp.h"
+#include "shaders/pem_moments_total.comp.h"
 
 namespace pem {
 namespace {
@@ -42,18 +44,20 @@ constexpr uint32_t kExactIterationsPerBand = 30000;
 constexpr uint32_t kMaxBindings = 10;
 // A source held in one buffer: every float index falls in the first.
 constexpr uint32_t kOneBuffer = 0xFFFFFFFFu;
+// Fast Lambert moments: level-0 texels per workgroup of partial sums (16 per invocation).
+constexpr uint32_t kMomentTexelsPerGroup = 16 * kGroupSize;
 
 // One dispatch over all stacks: its jobs, the group -> job table, and the buffers for them.
 struct Pass {
   std::vector<PemJob> jobs;
   std::vector<uint32_t> group_job;
   std::vector<double> group_cost;  // estimated inner-loop work per group (exact passes)
-  gpu::Buffer job_buffer, group_buffer, norm_buffer, moment_buffer;
+  gpu::Buffer job_buffer, group_buffer, norm_buffer, moment_buffer, partial_buffer;
 
-  void add(PemJob job, double cost_per_texel = 0.0) {
+  void add(PemJob job, double cost_per_texel = 0.0, uint32_t texels_per_group = kGroupSize) {
     job.group_start = uint32_t(group_job.size());
     const uint32_t texels = job.out_w * job.out_h;
-    const uint32_t groups = (texels + kGroupSize - 1) / kGroupSize;
+    const uint32_t groups = (texels + texels_per_group - 1) / texels_per_group;
     const auto index = uint32_t(jobs.size());
     jobs.push_back(job);
     for (uint32_t g = 0; g < groups; ++g) {
@@ -132,44 +136,64 @@ double exact_cost_per_texel(const TexelRect& src, uint32_t src_w, uint32_t src_h
   return std::min(double(src.texels()), cap);
 }
 
-// A Lambert level's closed form for one source (see pem_exact.comp): where the whole
-// rectangle lies within the lobe's reach of r, sum L omega (r.q - eps) = r.M - eps E. Returns
-// the cap (its centre and the least r.centre at which that holds, 2 when never), M per
-// channel and E. `texel(x, y)`: the source's radiance; directions as the kernel computes them.
-template <class Texel>
-PemLambertMoments lambert_moments(const TexelRect& rect, uint32_t w, uint32_t h, double reach, Texel texel) {
-  const auto direction = [&](uint32_t x, uint32_t y) {
-    const double theta = kPi * (y + 0.5) / h, phi = 2.0 * kPi * ((x % w + 0.5) / w - 0.5);
-    return glm::dvec3(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
-  };
-  glm::dvec3 centre(0.0), e(0.0), m[3] = {glm::dvec3(0.0), glm::dvec3(0.0), glm::dvec3(0.0)};
+// The bounding cap of a Lambert level's closed form (lambert_moments) over a w x h grid:
+// its centre and the least r.centre at which the whole rectangle lies within the lobe's
+// reach of r, 2 when never. It depends on the rectangle alone, and texel directions are
+// separable (q = (sin t cos p, cos t, sin t sin p)), so rows and columns are summed apart.
+PemLambertMoments lambert_cap(const TexelRect& rect, uint32_t w, uint32_t h, double reach) {
+  double sin_t = 0.0, cos_t = 0.0, cos_p = 0.0, sin_p = 0.0;
   for (uint32_t y = rect.y0; y < rect.y1; ++y) {
-    const double omega = texel_solid_angle(y, w, h);
-    for (uint32_t x = rect.x0; x < rect.x1; ++x) {
-      const glm::dvec3 q = direction(x, y), radiance = texel(x, y);
-      centre += q;
-      e += radiance * omega;
-      for (int c = 0; c < 3; ++c) m[c] += radiance[c] * omega * q;
-    }
+    sin_t += std::sin(row_theta(y, h));
+    cos_t += std::cos(row_theta(y, h));
   }
+  const auto phi = [&](uint32_t x) { return 2.0 * kPi * ((x % w + 0.5) / w - 0.5); };
+  for (uint32_t x = rect.x0; x < rect.x1; ++x) {
+    cos_p += std::cos(phi(x));
+    sin_p += std::sin(phi(x));
+  }
+  glm::dvec3 centre(sin_t * cos_p, double(rect.width()) * cos_t, sin_t * sin_p);
   PemLambertMoments out{};
   out.cap_min_dot = 2.0f;
-  out.moment_r = glm::vec3(m[0]);
-  out.moment_g = glm::vec3(m[1]);
-  out.moment_b = glm::vec3(m[2]);
-  out.energy = glm::vec3(e);
   const double length = std::sqrt(glm::dot(centre, centre));
   if (!(length > 1e-9 * double(rect.texels()))) return out;
   centre /= length;
-  double least = 1.0;
+  // centre.q = centre.y cos t + sin t (centre.x cos p + centre.z sin p), with sin t >= 0: the
+  // least over the texels takes the least over the columns in every row.
+  double least_p = 1.0, least = 1.0;
+  for (uint32_t x = rect.x0; x < rect.x1; ++x)
+    least_p = std::min(least_p, centre.x * std::cos(phi(x)) + centre.z * std::sin(phi(x)));
   for (uint32_t y = rect.y0; y < rect.y1; ++y)
-    for (uint32_t x = rect.x0; x < rect.x1; ++x) least = std::min(least, glm::dot(centre, direction(x, y)));
+    least = std::min(least, centre.y * std::cos(row_theta(y, h)) + std::sin(row_theta(y, h)) * least_p);
   // A margin well above the float rounding of the kernel's directions.
   const double allowed = reach - std::acos(std::clamp(least, -1.0, 1.0)) - 1e-4;
   if (allowed > 0.0) {
     out.cap_centre = glm::vec3(centre);
     out.cap_min_dot = float(std::cos(allowed));
   }
+  return out;
+}
+
+// A Lambert level's closed form for one source (see pem_exact.comp): where the whole
+// rectangle lies within the lobe's reach of r, sum L omega (r.q - eps) = r.M - eps E. Returns
+// the cap (lambert_cap), M per channel and E, in double. `texel(x, y)`: the source's radiance.
+template <class Texel>
+PemLambertMoments lambert_moments(const TexelRect& rect, uint32_t w, uint32_t h, double reach, Texel texel) {
+  glm::dvec3 e(0.0), m[3] = {glm::dvec3(0.0), glm::dvec3(0.0), glm::dvec3(0.0)};
+  for (uint32_t y = rect.y0; y < rect.y1; ++y) {
+    const double omega = texel_solid_angle(y, w, h), theta = row_theta(y, h);
+    for (uint32_t x = rect.x0; x < rect.x1; ++x) {
+      const double phi = 2.0 * kPi * ((x % w + 0.5) / w - 0.5);
+      const glm::dvec3 q(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+      const glm::dvec3 radiance = texel(x, y);
+      e += radiance * omega;
+      for (int c = 0; c < 3; ++c) m[c] += radiance[c] * omega * q;
+    }
+  }
+  PemLambertMoments out = lambert_cap(rect, w, h, reach);
+  out.moment_r = glm::vec3(m[0]);
+  out.moment_g = glm::vec3(m[1]);
+  out.moment_b = glm::vec3(m[2]);
+  out.energy = glm::vec3(e);
   return out;
 }
 
@@ -247,7 +271,7 @@ struct PemBuildResources {
   gpu::Buffer itab, ftab, probe_tab, base_tab;
   std::vector<TableRef> table_refs;  // fast: per pyramid level, into itab / ftab
   TableRef prefilter_ref;
-  std::shared_ptr<const gpu::ComputeKernel> level0, downsample, filter, exact;
+  std::shared_ptr<const gpu::ComputeKernel> level0, downsample, filter, exact, moments_partial, moments_total;
   size_t device_bytes = 0;
 };
 
@@ -287,10 +311,14 @@ Expected<PemBuildResources> allocate_build(gpu::Context& ctx, const Image& probe
   PEM_TRY(downsample, ctx.kernel(pem_downsample_comp, 4, sizeof(PemDownsampleParams)));
   PEM_TRY(filter, ctx.kernel(pem_filter_comp, 6, sizeof(PemFilterParams)));
   PEM_TRY(exact, ctx.kernel(pem_exact_comp, kMaxBindings, sizeof(PemExactParams)));
+  PEM_TRY(moments_partial, ctx.kernel(pem_level0_moments_comp, 5, sizeof(PemMomentsParams)));
+  PEM_TRY(moments_total, ctx.kernel(pem_moments_total_comp, 3, sizeof(PemMomentsParams)));
   r.level0 = std::move(level0);
   r.downsample = std::move(downsample);
   r.filter = std::move(filter);
   r.exact = std::move(exact);
+  r.moments_partial = std::move(moments_partial);
+  r.moments_total = std::move(moments_total);
   return r;
 }
 
@@ -347,21 +375,20 @@ Status record_downsample(gpu::Context& ctx, Pass& pass, const gpu::Buffer& in, c
 }
 
 // One dispatch per band of rows; a group's cost is its job's share for that band.
+// `moments`: a Lambert pass's moments per job, for the closed form; null: none.
 Status record_exact(gpu::Context& ctx, Pass& pass, const ExactSource& src, const PemLevelSpec& spec, double exponent,
-                    const std::vector<PemLambertMoments>& moments, PemBuildResources& res, PemRecording& rec) {
+                    const gpu::Buffer* moments, PemBuildResources& res, PemRecording& rec) {
   PEM_CHECK(pass.upload(ctx));
   const PemLobe lobe = pem_lobe(exponent);
   std::vector<float> norms;
   for (double z : pem_exact_row_norms(lobe, src.width, src.height, spec.width, spec.height)) norms.push_back(float(z));
   PEM_TRY(norm_buffer, make_buffer(ctx, norms, res.device_bytes));
   pass.norm_buffer = std::move(norm_buffer);
-  PEM_TRY(moment_buffer, make_buffer(ctx, moments, res.device_bytes));
-  pass.moment_buffer = std::move(moment_buffer);
   for (uint32_t band = 0; band < pass.max_bands(); ++band) {
     const PemExactParams push{src.width,           src.height,         src.floats_per_buffer,
                               spec.width,          spec.height,        0,
                               float(lobe.exponent), float(lobe.epsilon), float(lobe.cos_reach),
-                              float(lobe.reach),   band,               moments.empty() ? 0u : 1u};
+                              float(lobe.reach),   band,               moments ? 1u : 0u};
     std::vector<double> cost(pass.groups());
     for (uint32_t g = 0; g < pass.groups(); ++g) {
       const uint32_t bands = pass.bands(pass.group_job[g]);
@@ -369,7 +396,8 @@ Status record_exact(gpu::Context& ctx, Pass& pass, const ExactSource& src, const
     }
     schedule(make_dispatch(*res.exact,
                            {src.buffers[0], src.buffers[1], src.buffers[2], src.buffers[3], &res.levels,
-                            &pass.job_buffer, &pass.group_buffer, src.table, &pass.norm_buffer, &pass.moment_buffer},
+                            &pass.job_buffer, &pass.group_buffer, src.table, &pass.norm_buffer,
+                            moments ? moments : &res.placeholder},
                            push, offsetof(PemExactParams, group_base)),
              cost, kExactEvaluationsPerSubmit, rec.submits, rec.pending, rec.evaluations);
   }
@@ -406,26 +434,49 @@ Status record_pyramid_level(gpu::Context& ctx, const PemBuildPlan& plan, size_t 
   return record_filter(ctx, pass, *in_buffer, res.levels, plan.tables[k], res.table_refs[k], res, rec);
 }
 
+// The Lambert moments of every stack's level 0 into `moments` (its caps already there), on
+// the device: partial sums per group of texels, then one group per stack adds its partials.
+Status record_level0_moments(gpu::Context& ctx, const PemBuildPlan& plan, const gpu::Buffer& moments,
+                             PemBuildResources& res, PemRecording& rec) {
+  Pass& pass = rec.passes.emplace_back();
+  for (const std::vector<Placed>& stack : plan.placed)
+    pass.add(make_job(stack[0], stack[0].offset, stack[0].fp, 0), 0.0, kMomentTexelsPerGroup);
+  PEM_CHECK(pass.upload(ctx));
+  PEM_TRY(partials, make_storage(ctx, uint64_t(pass.groups()) * 12, res.device_bytes));
+  pass.partial_buffer = std::move(partials);
+  const PemMomentsParams push{plan.base_w, plan.base_h, kMomentTexelsPerGroup, 0};
+  schedule(make_dispatch(*res.moments_partial,
+                         {&res.levels, &pass.job_buffer, &pass.group_buffer, &res.base_tab, &pass.partial_buffer}, push,
+                         offsetof(PemMomentsParams, group_base)),
+           pass.group_cost, 0.0, rec.submits, rec.pending, rec.evaluations);
+  schedule(make_dispatch(*res.moments_total, {&pass.job_buffer, &pass.partial_buffer, &moments}, push,
+                         offsetof(PemMomentsParams, group_base)),
+           std::vector<double>(pass.jobs.size(), 0.0), 0.0, rec.submits, rec.pending, rec.evaluations);
+  return ok_status();
+}
+
 // The fast Lambert level: the exact lobe over each stack's level 0, with its closed form.
-Status record_fast_lambert(gpu::Context& ctx, const Image& probe, const std::vector<Light>& lights,
-                           const PemBuildPlan& plan, PemBuildResources& res, PemRecording& rec) {
+// The caps come from the regions' rectangles; the moments from the level 0s on the device.
+Status record_fast_lambert(gpu::Context& ctx, const std::vector<Light>& lights, const PemBuildPlan& plan,
+                           PemBuildResources& res, PemRecording& rec) {
   const double reach = pem_lobe(1.0).reach;
   Pass& pass = rec.passes.emplace_back();
-  std::vector<PemLambertMoments> moments;
+  std::vector<PemLambertMoments> caps;
   for (size_t i = 0; i < lights.size(); ++i) {
     const Placed& src = plan.placed[i][0];
     pass.add(make_job(plan.placed[i][plan.lambert], src.offset, src.fp, src.fp.width()),
              exact_cost_per_texel(src.fp, plan.base_w, plan.base_h, reach));
-    const PemLevel level0 = pem_level0_cpu(probe, lights[i].rect, plan.base_w);
-    moments.push_back(lambert_moments(src.fp, plan.base_w, plan.base_h, reach,
-                                      [&](uint32_t x, uint32_t y) { return level0.texel(x % plan.base_w, y); }));
+    caps.push_back(lambert_cap(src.fp, plan.base_w, plan.base_h, reach));
   }
+  PEM_TRY(moment_buffer, make_buffer(ctx, caps, res.device_bytes));
+  pass.moment_buffer = std::move(moment_buffer);
+  PEM_CHECK(record_level0_moments(ctx, plan, pass.moment_buffer, res, rec));
   const ExactSource src{{&res.levels, &res.placeholder, &res.placeholder, &res.placeholder},
                         &res.base_tab,
                         plan.base_w,
                         plan.base_h,
                         kOneBuffer};
-  return record_exact(ctx, pass, src, plan.layout.levels[plan.lambert], 1.0, moments, res, rec);
+  return record_exact(ctx, pass, src, plan.layout.levels[plan.lambert], 1.0, &pass.moment_buffer, res, rec);
 }
 
 // Exact level k of every stack, straight from the probe.
@@ -434,7 +485,7 @@ Status record_exact_level(gpu::Context& ctx, const Image& probe, const std::vect
   const PemLevelSpec& spec = plan.layout.levels[k];
   const double reach = pem_lobe(spec.exponent).reach;
   Pass& pass = rec.passes.emplace_back();
-  std::vector<PemLambertMoments> moments;
+  std::vector<PemLambertMoments> moments;  // the Lambert level's, from the probe's texels
   for (size_t i = 0; i < lights.size(); ++i) {
     const TexelRect& r = lights[i].rect;
     pass.add(make_job(plan.placed[i][k], (r.y0 * probe.width + r.x0) * 3, r, probe.width),
@@ -443,9 +494,14 @@ Status record_exact_level(gpu::Context& ctx, const Image& probe, const std::vect
       moments.push_back(lambert_moments(r, probe.width, probe.height, reach,
                                         [&](uint32_t x, uint32_t y) { return glm::dvec3(probe.rgb(x, y)); }));
   }
+  if (k == plan.lambert) {
+    PEM_TRY(moment_buffer, make_buffer(ctx, moments, res.device_bytes));
+    pass.moment_buffer = std::move(moment_buffer);
+  }
   const ExactSource src{res.probe.bindings(), &res.probe_tab, probe.width, probe.height,
                         res.probe.floats_per_buffer()};
-  return record_exact(ctx, pass, src, spec, spec.exponent, moments, res, rec);
+  return record_exact(ctx, pass, src, spec, spec.exponent, k == plan.lambert ? &pass.moment_buffer : nullptr, res,
+                      rec);
 }
 
 Expected<PemRecording> record_build(gpu::Context& ctx, const Image& probe, const std::vector<Light>& lights,
@@ -454,7 +510,7 @@ Expected<PemRecording> record_build(gpu::Context& ctx, const Image& probe, const
   PEM_CHECK(record_level0(ctx, probe, lights, plan, res, rec));
   if (plan.fast) {
     for (size_t k = 1; k <= plan.deepest_pyramid; ++k) PEM_CHECK(record_pyramid_level(ctx, plan, k, res, rec));
-    if (plan.computed[plan.lambert]) PEM_CHECK(record_fast_lambert(ctx, probe, lights, plan, res, rec));
+    if (plan.computed[plan.lambert]) PEM_CHECK(record_fast_lambert(ctx, lights, plan, res, rec));
   } else {
     for (size_t k = 1; k < plan.layout.levels.size(); ++k)
       if (plan.computed[k]) PEM_CHECK(record_exact_level(ctx, probe, lights, plan, k, res, rec));

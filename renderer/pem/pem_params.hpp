@@ -61,6 +61,13 @@ static_assert(offsetof(PemExactParams, exponent) == 24 && offsetof(PemExactParam
 static_assert(offsetof(PemExactParams, cos_reach) == 32 && offsetof(PemExactParams, reach) == 36);
 static_assert(offsetof(PemExactParams, band) == 40 && offsetof(PemExactParams, closed_form) == 44);
 
+struct PemMomentsParams {
+  uint32_t src_w, src_h, texels_per_group, group_base;
+};
+static_assert(sizeof(PemMomentsParams) == 16);
+static_assert(offsetof(PemMomentsParams, src_w) == 0 && offsetof(PemMomentsParams, src_h) == 4);
+static_assert(offsetof(PemMomentsParams, texels_per_group) == 8 && offsetof(PemMomentsParams, group_base) == 12);
+
 // std430 aligns a vec3 to 16 bytes.
 struct PemLambertMoments {
   glm::vec3 cap_centre;
