@@ -5,11 +5,20 @@
 // the tile can take energy from costs the whole group no lookup.
 layout(std430, binding = LIGHT_TILES_BINDING) readonly buffer LightTiles { uint light_tiles[]; };
 
-bool tile_needs(uint light) {
+// This workgroup's mask: its first word, or none.
+struct TileMask {
+  bool every_light;
+  uint first_word;
+};
+
+TileMask tile_mask() {
   uint words = light_tiles[0];
-  if (words == 0u) return true;
-  uint tiles_x = (params.frame_size.x + 7u) / 8u;
-  uint tile = (gl_WorkGroupID.y + params.first_row / 8u) * tiles_x + gl_WorkGroupID.x;
+  uint tile = (gl_WorkGroupID.y + params.first_row / 8u) * ((params.frame_size.x + 7u) / 8u) + gl_WorkGroupID.x;
+  return TileMask(words == 0u, light_tiles[1] + tile * words);
+}
+
+bool tile_needs(TileMask m, uint light) {
+  if (m.every_light) return true;
   uint bit = light_tiles[2u + light];
-  return (light_tiles[light_tiles[1] + tile * words + (bit >> 5)] & (1u << (bit & 31u))) != 0u;
+  return (light_tiles[m.first_word + (bit >> 5)] & (1u << (bit & 31u))) != 0u;
 }

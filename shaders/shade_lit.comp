@@ -443,8 +443,9 @@ void main() {
     if (first < end) {
       vec3 axis = normalize(n * (1.0 - g) + r * g);
       BlendTaps b = lookup_taps(g, axis);
+      TileMask tiles = tile_mask();
       for (uint light = first; light < end; ++light) {
-        if (!tile_needs(light)) continue;
+        if (!tile_needs(tiles, light)) continue;
         vec3 pem_term = blended_sample(light, b);
         // A region that adds nothing here needs no visibility.
         if (all(equal(pem_term, vec3(0.0)))) continue;
@@ -471,8 +472,9 @@ void main() {
   if (first < end) {
     BlendTaps lambert = lookup_taps(0.0, n);
     BlendTaps specular = lookup_taps(g, axis);
+    TileMask tiles = tile_mask();
     for (uint light = first; light < end; ++light) {
-      if (!tile_needs(light)) continue;
+      if (!tile_needs(tiles, light)) continue;
       vec3 d = diffuse_on ? blended_sample(light, lambert) : vec3(0.0);
       vec3 s_term = blended_sample(light, specular);
       // A region that adds nothing here needs no visibility.
