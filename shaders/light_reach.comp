@@ -31,13 +31,18 @@ void main() {
   uint tile = (pixel.y / 8u) * ((params.frame_size.x + 7u) / 8u) + pixel.x / 8u;
   uint tile_words = params.tile_masks + tile * words;
   for (uint w = 0u; w < words; ++w) {
+    uint count = min(32u, params.light_count - 32u * w);
+    // Only the lights no pixel of the tile has marked yet: the first pixels mark most.
+    uint todo = ~light_tiles[tile_words + w] & (count == 32u ? ~0u : (1u << count) - 1u);
     uint bits = 0u;
-    for (uint k = 0u; k < min(32u, params.light_count - 32u * w); ++k) {
-      LightCone c = cones[32u * w + k];
-      if (max(dot(n, c.toward_light), dot(r, c.toward_light)) > c.min_dot) bits |= 1u << k;
+    while (todo != 0u) {
+      int k = findLSB(todo);
+      todo &= todo - 1u;
+      LightCone c = cones[32u * w + uint(k)];
+      if (max(dot(n, c.toward_light), dot(r, c.toward_light)) > c.min_dot) bits |= 1u << uint(k);
     }
-    // The first pixels mark most lights; the rest only read.
-    if ((light_tiles[tile_words + w] | bits) != light_tiles[tile_words + w]) atomicOr(light_tiles[tile_words + w], bits);
+    if (bits == 0u) continue;
+    atomicOr(light_tiles[tile_words + w], bits);
     if ((reached[w] | bits) != reached[w]) atomicOr(reached[w], bits);
   }
 }
