@@ -29,7 +29,7 @@ void main() {
   r = world_to_probe(r, params.rotation);
   uint words = (params.light_count + 31u) / 32u;
   uint tile = (pixel.y / 8u) * ((params.frame_size.x + 7u) / 8u) + pixel.x / 8u;
-  uint tile_words = params.tile_masks + tile * words;
+  uint tile_words = light_tiles[1] + tile * words;  // light_tiles.glsl's layout
   for (uint w = 0u; w < words; ++w) {
     uint count = min(32u, params.light_count - 32u * w);
     // Only the lights no pixel of the tile has marked yet: the first pixels mark most.

@@ -4,8 +4,6 @@ struct LightReachParams {
   vec2 rotation;  // cos R, sin R of the probe's rotation
   uvec2 frame_size;
   uint light_count;
-  uint first_row;   // the frame row where this dispatch's band of G-buffer copies starts
-  uint tile_masks;  // the first word of the tiles' masks in LightTiles (light_tiles.glsl)
-  uint unused;
+  uint first_row;  // the frame row where this dispatch's band of G-buffer copies starts
 };
 layout(push_constant) uniform LightReachPush { LightReachParams params; };

@@ -16,8 +16,6 @@
 namespace pem {
 
 std::vector<LightCone> light_cones(const std::vector<Light>& lights, uint32_t base_width) {
-  // Region radii run to texel centres; half a level-0 texel's diagonal and the fast
-  // filter's blur past a region's edge widen every cone a little.
   const double margin = 2.0 * std::numbers::pi / std::max(1u, base_width / 2);
   std::vector<LightCone> cones;
   for (const Light& l : lights) {
@@ -32,7 +30,6 @@ std::vector<LightCone> light_cones(const std::vector<Light>& lights, uint32_t ba
 Expected<LightTiles> lights_reaching_surfaces(gpu::Context& ctx, const GBuffer& gbuffer, const CameraBasis& camera,
                                               Degrees rotation, const std::vector<LightCone>& cones) {
   LightTiles out;
-  out.lights = uint32_t(cones.size());
   if (cones.empty()) {
     PEM_TRY(buffer, every_light_needed(ctx));
     out.buffer = std::move(buffer);
@@ -41,7 +38,7 @@ Expected<LightTiles> lights_reaching_surfaces(gpu::Context& ctx, const GBuffer& 
   const uint32_t words = uint32_t((cones.size() + 31) / 32);
   const size_t tiles = size_t((camera.width + 7) / 8) * ((camera.height + 7) / 8);
   // light_tiles.glsl's layout: words per tile, where the masks start, the frame's lights.
-  const uint32_t masks = 2 + out.lights;
+  const uint32_t masks = 2 + uint32_t(cones.size());
   const size_t tile_words = size_t(masks) + tiles * words;
   if (tile_words * 4 > ctx.info().max_storage_buffer_range)
     return make_error(ErrorCode::LimitExceeded, "the light masks of a " + std::to_string(camera.width) + " x " +
@@ -68,8 +65,7 @@ Expected<LightTiles> lights_reaching_surfaces(gpu::Context& ctx, const GBuffer& 
   const double r = rotation.value * std::numbers::pi / 180.0;
   params.rotation = glm::vec2(float(std::cos(r)), float(std::sin(r)));
   params.frame_size = {camera.width, camera.height};
-  params.light_count = out.lights;
-  params.tile_masks = masks;
+  params.light_count = uint32_t(cones.size());
   for (uint32_t first_row = 0; first_row < camera.height; first_row += band_rows) {
     const uint32_t rows = std::min(band_rows, camera.height - first_row);
     PEM_TRY(arena, gpu::DescriptorArena::create(ctx, 1, kBindings));
@@ -94,7 +90,7 @@ Expected<LightTiles> lights_reaching_surfaces(gpu::Context& ctx, const GBuffer& 
 Status name_frame_lights(LightTiles& tiles, const std::vector<uint32_t>& kept) {
   if (kept.empty()) return ok_status();
   for (size_t i = 0; i < kept.size(); ++i)
-    if (kept[i] >= tiles.lights || (i > 0 && kept[i] <= kept[i - 1]))
+    if (kept[i] >= tiles.reaches.size() || (i > 0 && kept[i] <= kept[i - 1]))
       return make_error(ErrorCode::Internal, "the frame's lights are not an ascending subset of the culled set");
   return tiles.buffer.upload(std::as_bytes(std::span<const uint32_t>(kept)), 2 * sizeof(uint32_t));
 }

@@ -38,7 +38,6 @@ std::vector<LightCone> light_cones(const std::vector<Light>& lights, uint32_t ba
 struct LightTiles {
   std::vector<bool> reaches;  // per light of the culled set
   gpu::Buffer buffer;         // shaders/light_tiles.glsl's LightTiles, on the device
-  uint32_t lights = 0;        // of the culled set
 };
 
 // Culls `cones` (in probe space, the probe turned by `rotation`) against the covered

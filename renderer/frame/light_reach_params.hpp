@@ -15,16 +15,13 @@ struct LightReachParams {
   glm::uvec2 frame_size;
   uint32_t light_count;
   uint32_t first_row;
-  uint32_t tile_masks;
-  uint32_t unused;
 };
 
-static_assert(sizeof(LightReachParams) == 48);
+static_assert(sizeof(LightReachParams) == 40);
 static_assert(offsetof(LightReachParams, eye) == 0);
 static_assert(offsetof(LightReachParams, rotation) == 16);
 static_assert(offsetof(LightReachParams, frame_size) == 24);
 static_assert(offsetof(LightReachParams, light_count) == 32);
 static_assert(offsetof(LightReachParams, first_row) == 36);
-static_assert(offsetof(LightReachParams, tile_masks) == 40);
 
 }  // namespace pem

@@ -8,7 +8,6 @@
 #include <cstring>
 #include <deque>
 #include <memory>
-#include <numbers>
 #include <span>
 
 #include <glm/geometric.hpp>
@@ -30,7 +29,6 @@
 namespace pem {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr uint32_t kGroupSize = 64;
 constexpr uint32_t kMaxGroupsPerDispatch = 65535;
 // Exact filter: inner-loop iterations (estimated) per submission, so that no submission
@@ -103,8 +101,8 @@ std::vector<float> source_table(uint32_t width, uint32_t height) {
   for (uint32_t y = 0; y < height; ++y) t.push_back(float(std::cos(row_theta(y, height))));
   for (uint32_t y = 0; y < height; ++y) t.push_back(float(std::sin(row_theta(y, height))));
   for (uint32_t y = 0; y < height; ++y) t.push_back(float(texel_solid_angle(y, width, height)));
-  for (uint32_t x = 0; x < width; ++x) t.push_back(float(std::cos(2.0 * kPi * ((x + 0.5) / width - 0.5))));
-  for (uint32_t x = 0; x < width; ++x) t.push_back(float(std::sin(2.0 * kPi * ((x + 0.5) / width - 0.5))));
+  for (uint32_t x = 0; x < width; ++x) t.push_back(float(std::cos(column_phi(x, width))));
+  for (uint32_t x = 0; x < width; ++x) t.push_back(float(std::sin(column_phi(x, width))));
   return t;
 }
 
@@ -146,7 +144,7 @@ PemLambertMoments lambert_cap(const TexelRect& rect, uint32_t w, uint32_t h, dou
     sin_t += std::sin(row_theta(y, h));
     cos_t += std::cos(row_theta(y, h));
   }
-  const auto phi = [&](uint32_t x) { return 2.0 * kPi * ((x % w + 0.5) / w - 0.5); };
+  const auto phi = [&](uint32_t x) { return column_phi(x % w, w); };
   for (uint32_t x = rect.x0; x < rect.x1; ++x) {
     cos_p += std::cos(phi(x));
     sin_p += std::sin(phi(x));
@@ -182,7 +180,7 @@ PemLambertMoments lambert_moments(const TexelRect& rect, uint32_t w, uint32_t h,
   for (uint32_t y = rect.y0; y < rect.y1; ++y) {
     const double omega = texel_solid_angle(y, w, h), theta = row_theta(y, h);
     for (uint32_t x = rect.x0; x < rect.x1; ++x) {
-      const double phi = 2.0 * kPi * ((x % w + 0.5) / w - 0.5);
+      const double phi = column_phi(x % w, w);
       const glm::dvec3 q(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
       const glm::dvec3 radiance = texel(x, y);
       e += radiance * omega;
@@ -484,24 +482,24 @@ Status record_exact_level(gpu::Context& ctx, const Image& probe, const std::vect
                           const PemBuildPlan& plan, size_t k, PemBuildResources& res, PemRecording& rec) {
   const PemLevelSpec& spec = plan.layout.levels[k];
   const double reach = pem_lobe(spec.exponent).reach;
+  const bool lambert = k == plan.lambert;
   Pass& pass = rec.passes.emplace_back();
   std::vector<PemLambertMoments> moments;  // the Lambert level's, from the probe's texels
   for (size_t i = 0; i < lights.size(); ++i) {
     const TexelRect& r = lights[i].rect;
     pass.add(make_job(plan.placed[i][k], (r.y0 * probe.width + r.x0) * 3, r, probe.width),
              exact_cost_per_texel(r, probe.width, probe.height, reach));
-    if (k == plan.lambert)
+    if (lambert)
       moments.push_back(lambert_moments(r, probe.width, probe.height, reach,
                                         [&](uint32_t x, uint32_t y) { return glm::dvec3(probe.rgb(x, y)); }));
   }
-  if (k == plan.lambert) {
+  if (lambert) {
     PEM_TRY(moment_buffer, make_buffer(ctx, moments, res.device_bytes));
     pass.moment_buffer = std::move(moment_buffer);
   }
   const ExactSource src{res.probe.bindings(), &res.probe_tab, probe.width, probe.height,
                         res.probe.floats_per_buffer()};
-  return record_exact(ctx, pass, src, spec, spec.exponent, k == plan.lambert ? &pass.moment_buffer : nullptr, res,
-                      rec);
+  return record_exact(ctx, pass, src, spec, spec.exponent, lambert ? &pass.moment_buffer : nullptr, res, rec);
 }
 
 Expected<PemRecording> record_build(gpu::Context& ctx, const Image& probe, const std::vector<Light>& lights,

@@ -20,8 +20,6 @@ uint32_t wrap_column(int64_t x, uint32_t width) {
   return uint32_t(((x % w) + w) % w);
 }
 
-double column_phi(uint32_t x, uint32_t width) { return 2.0 * kPi * ((x + 0.5) / width - 0.5); }
-
 // A level under construction, in double.
 struct DLevel {
   uint32_t width = 0, height = 0;

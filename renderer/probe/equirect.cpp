@@ -19,6 +19,8 @@ Direction uv_to_direction(const glm::dvec2& uv) {
 
 double row_theta(uint32_t row, uint32_t height) { return std::numbers::pi * (row + 0.5) / height; }
 
+double column_phi(uint32_t column, uint32_t width) { return 2.0 * std::numbers::pi * ((column + 0.5) / width - 0.5); }
+
 double texel_solid_angle(uint32_t row, uint32_t width, uint32_t height) {
   return (2.0 * std::numbers::pi / width) * (std::numbers::pi / height) * std::sin(row_theta(row, height));
 }

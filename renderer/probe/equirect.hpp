@@ -19,6 +19,8 @@ Direction uv_to_direction(const glm::dvec2& uv);
 
 // Polar angle theta of the centre of texel row j.
 double row_theta(uint32_t row, uint32_t height);
+// Azimuth phi of the centre of texel column i (i < width).
+double column_phi(uint32_t column, uint32_t width);
 // (2pi/W)(pi/H) sin(theta_j): the solid angle of one texel in row j.
 double texel_solid_angle(uint32_t row, uint32_t width, uint32_t height);
 
